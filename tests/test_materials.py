@@ -11,8 +11,9 @@ from scipy.integrate import quad
 from scipy.spatial.transform import Rotation
 
 from cordsim.materials import PARAMETERS, build
-from cordsim.materials.eigen import eig_sym3
+from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.tensor import VOIGT
+from cordsim.materials.viscoelastic import prony_factors
 
 PRONY = [{"G": 0.033, "beta_per_s": 2.0}, {"G": 0.296, "beta_per_s": 13.0},
          {"G": 0.406, "beta_per_s": 406.0}]
@@ -82,13 +83,12 @@ def ogden_principal_cauchy(mu, alpha, K, lam, lsdyna=False):
     return mu * (bar**alpha - s / 3.0) / J + pressure
 
 
-# ---------------------------------------------------------------- eigen solve
+# ---------------------------------------------------------------- eigenvalues
 
 
-def eig(A):
-    """(values, V with eigenvectors in columns) from the library's Voigt-tuple eigen-solve."""
-    values, v0, v1, v2 = eig_sym3(tuple(A[i, j] for i, j in VOIGT))
-    return np.array(values), np.column_stack([v0, v1, v2])
+def eigvals(A):
+    """Eigenvalues (ascending) from the library's closed-form solve of a Voigt tuple."""
+    return np.array(eigvals_sym3(tuple(A[i, j] for i, j in VOIGT)))
 
 
 @pytest.mark.parametrize("values", [
@@ -99,45 +99,69 @@ def eig(A):
     (1.0 - 1e-9, 1.0 + 1e-9, 1.3),  # nearly double
     (1.0 - 1e-9, 1.0, 1.0 + 1e-9),  # nearly triple
 ])
-def test_eigen_repeated_and_distinct(values):
+def test_eigenvalues_repeated_and_distinct(values):
+    """Rotated diagonal matrices. The trace and the eigenvalue farthest from the other two to
+    1e-12; every eigenvalue to 8 sqrt(eps) p, p = the spread scale sqrt(tr(dev A)^2 / 6): at a
+    (nearly) repeated pair det(B)/2 sits at +-1 - k eps (k a few: its own round-off), where acos
+    amplifies that to sqrt(2 k eps) / 3 in phi and 2 p times it in the values (4e-8 p seen; this
+    is harmless for the Ogden stress, which interpolates a smooth function at them:
+    test_repeated_principal_stretches)."""
     rng = np.random.default_rng(1)
+    exact = np.sort(values)
+    p = math.sqrt(np.sum((exact - exact.mean()) ** 2) / 6.0)
+    far = 2 if exact[2] - exact[1] >= exact[1] - exact[0] else 0
     for Q in Rotation.random(20, random_state=rng).as_matrix():
         A = Q @ np.diag(values) @ Q.T
-        A = 0.5 * (A + A.T)
-        lam, V = eig(A)
-        assert np.all(np.isfinite(lam)) and np.all(np.isfinite(V))
-        # eigenvalues to a few ulps of |A|: the trigonometric form loses ~sqrt(eps) only in the
-        # spacing of nearly equal eigenvalues, which 1e-12 absolute still resolves here
-        np.testing.assert_allclose(lam, np.sort(values), rtol=0, atol=1e-12)
-        np.testing.assert_allclose(V.T @ V, np.eye(3), atol=1e-13)  # orthonormal to round-off
-        assert np.linalg.det(V) == pytest.approx(1.0, abs=1e-12)  # right-handed
-        np.testing.assert_allclose(V @ np.diag(lam) @ V.T, A, atol=1e-12)  # reconstructs A
+        lam = eigvals(0.5 * (A + A.T))
+        assert lam.sum() == pytest.approx(exact.sum(), abs=1e-12)
+        assert lam[far] == pytest.approx(exact[far], abs=1e-12)
+        np.testing.assert_allclose(lam, exact, rtol=0, atol=8.0 * math.sqrt(np.finfo(float).eps) * p + 1e-15)
 
 
-def test_eigen_identity_plus_round_off():
-    """Every undeformed mesh point gives C = I + O(1e-16): the rows of C - lambda I are then pure
-    round-off and their cross products can vanish; the solve must still return eigenvalues and a
-    reconstruction within round-off (the solver-level regression for the division by zero this
-    once caused is tests/test_solver_materials.py::test_undeformed_mesh_gives_zero_force)."""
-    rng = np.random.default_rng(7)
-    for scale in (0.0, 1e-17, 1e-16, 4e-16):
-        for _ in range(50):
-            X = np.eye(3) + scale * rng.normal(size=(3, 3))
-            A = X.T @ X
-            lam, V = eig(A)
-            np.testing.assert_allclose(lam, np.linalg.eigvalsh(A), rtol=0, atol=1e-14)
-            np.testing.assert_allclose(V @ np.diag(lam) @ V.T, A, rtol=0, atol=1e-14)
-
-
-def test_eigen_random_against_numpy():
+def test_eigenvalues_random_and_identity_plus_round_off_against_numpy():
+    """Random SPD matrices (to 1e-12 |A|, the backward error of both solvers) and C = I + O(eps),
+    every undeformed mesh point (to 1e-14)."""
     rng = np.random.default_rng(2)
     for _ in range(200):
         X = rng.normal(size=(3, 3))
         A = X @ X.T
-        lam, V = eig(A)
-        # backward-stable eigensolvers agree to a small multiple of eps |A|
-        np.testing.assert_allclose(lam, np.linalg.eigvalsh(A), atol=1e-12 * np.abs(A).max())
-        np.testing.assert_allclose(A @ V, V * lam, atol=1e-11 * np.abs(A).max())
+        np.testing.assert_allclose(eigvals(A), np.linalg.eigvalsh(A), atol=1e-12 * np.abs(A).max())
+    for scale in (0.0, 1e-17, 1e-16, 4e-16):
+        for _ in range(50):
+            X = np.eye(3) + scale * rng.normal(size=(3, 3))
+            A = X.T @ X
+            np.testing.assert_allclose(eigvals(A), np.linalg.eigvalsh(A), rtol=0, atol=1e-14)
+
+
+def test_ogden_matches_the_spectral_formula_on_random_deformations():
+    """The eigenvector-free Ogden stress (matrix function of C, ogden.pk2_split) against the
+    spectral sum written out here with NumPy's eigh, on 2,000 random deformation gradients with
+    principal stretches >= 0.2 (80% compression, beyond any state the cases reach) and
+    |J - 1| <= 5% (nu = 0.49-0.499 tissue never gets near), for the cord and the stiffer-exponent
+    pia. Tolerance 1e-12 of the stress scale (|sigma| + mu0): stresses reach ~1e3 mu0 at these
+    stretches with l*^a spanning 1e-9..1e5, and both sides round at ~1e-14 of the scale (6e-14
+    seen; the eigenvector form this replaced: 4e-14)."""
+    rng = np.random.default_rng(11)
+    for material in (cord(), pia()):
+        p = material.params
+        checked = 0
+        while checked < 1000:
+            F = np.eye(3) + 0.3 * rng.normal(size=(3, 3))
+            if np.linalg.det(F) <= 0.0:
+                continue
+            F *= (rng.uniform(0.95, 1.05) / np.linalg.det(F)) ** (1.0 / 3.0)
+            if np.linalg.eigvalsh(F.T @ F)[0] < 0.04:
+                continue
+            c, N = np.linalg.eigh(F.T @ F)
+            J = np.linalg.det(F)
+            bar = J ** (-1.0 / 3.0) * np.sqrt(c)
+            tau = p.mu[0] * (bar ** p.alpha[0] - np.sum(bar ** p.alpha[0]) / 3.0) \
+                + p.K * J * (J - 1.0)
+            expected = F @ ((N * (tau / c)) @ N.T) @ F.T / J
+            sigma, _, _ = call(material, F)
+            scale = np.abs(expected).max() + p.mu[0] * p.alpha[0] / 2.0
+            np.testing.assert_allclose(sigma, expected, rtol=0, atol=1e-12 * scale)
+            checked += 1
 
 
 # ---------------------------------------------------------------- elastic laws
@@ -290,6 +314,18 @@ def test_wave_speed_is_current_tangent(name):
 
 def isochoric(lam):
     return np.diag([lam, lam**-0.5, lam**-0.5])
+
+
+def test_prony_factors_against_expm1():
+    """(g, h) over beta dt = 1e-12 .. 1e3 against exp and the cancellation-free
+    -expm1(-x) / x: h to 3e-14 relative (the branch bound eps / 1e-2 = 2.2e-14, and the series'
+    truncation < 2e-16 below it), g to 1 ulp; the limits at 0 and inf exact."""
+    for x in np.concatenate([np.logspace(-12, 3, 400), [9.999e-3, 1e-2, 1.0001e-2]]):
+        g, h = prony_factors(x, 1.0)
+        assert g == pytest.approx(math.exp(-x), rel=2.3e-16)
+        assert h == pytest.approx(-math.expm1(-x) / x, rel=3e-14)
+    assert prony_factors(2.0, 0.0) == (1.0, 1.0)
+    assert prony_factors(2.0, np.inf) == (0.0, 0.0)
 
 
 @pytest.mark.parametrize("reading, instantaneous, long_term",

@@ -16,18 +16,17 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from cordsim.materials.jit import point
 from cordsim.materials.tensor import push_forward
 
 
-@njit(cache=True)
+@point
 def wave_speed(m: float, density: float) -> float:
     """c = sqrt(m / rho0), clamped at 0 for a (non-physical) negative acoustic modulus."""
     return math.sqrt(max(m, 0.0) / density)
 
 
-@njit(cache=True)
+@point
 def elastic_update(p, F, sigma, split):
     """The elastic law's contract kernel body: push the PK2 ``split`` (the output of the law's
     ``pk2_split(p, F, 1.0)``) forward into ``sigma``; returns (c, w) (reads ``p.density``)."""

@@ -11,9 +11,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
-
 from cordsim.materials.eigen import eigvals_sym3
+from cordsim.materials.jit import point
 from cordsim.materials.kernel import elastic_update
 from cordsim.materials.moduli import bulk_from_shear, shear_from_young
 from cordsim.materials.params import LinearElasticSpec
@@ -40,7 +39,7 @@ def small_strain_moduli(p: LinearElasticParams) -> tuple[float, float]:
     return p.K, p.G
 
 
-@njit(cache=True)
+@point
 def pk2_split(p, F, shear_factor):
     """PK2 split of St. Venant-Kirchhoff (see :mod:`cordsim.materials.kernel` for the contract).
 
@@ -65,13 +64,13 @@ def pk2_split(p, F, shear_factor):
     return S_iso, S_vol, m, 0.5 * p.K * tr_E * tr_E, w_iso
 
 
-@njit(cache=True)
+@point
 def kernel(p, state, q, F, dt, sigma):
     """Contract kernel (docs/architecture.md), elastic: ``p`` is LinearElasticParams, ``state`` unused."""
     return elastic_update(p, F, sigma, pk2_split(p, F, 1.0))
 
 
-@njit(cache=True)
+@point
 def kernel_qlv(p, state, q, F, dt, sigma):
     """Contract kernel wrapped in QLV: ``p`` is a QLVParams around LinearElasticParams."""
     return qlv_update(p, state, q, F, dt, sigma, pk2_split(p.elastic, F, p.shear_factor))

@@ -10,15 +10,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from cordsim.materials.eigen import Vec3, Voigt
+from cordsim.materials.eigen import Voigt
+from cordsim.materials.jit import point
 
 #: Voigt slot -> (row, column)
 VOIGT = ((0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (2, 0))
 
 
-@njit(cache=True)
+@point
 def det3(F: np.ndarray) -> float:
     """Determinant of a (3, 3) matrix."""
     return (F[0, 0] * (F[1, 1] * F[2, 2] - F[1, 2] * F[2, 1])
@@ -26,7 +26,7 @@ def det3(F: np.ndarray) -> float:
             + F[0, 2] * (F[1, 0] * F[2, 1] - F[1, 1] * F[2, 0]))
 
 
-@njit(cache=True)
+@point
 def right_cauchy_green(F: np.ndarray) -> Voigt:
     """C = F^T F in Voigt form."""
     def col(i, j):
@@ -34,15 +34,26 @@ def right_cauchy_green(F: np.ndarray) -> Voigt:
     return col(0, 0), col(1, 1), col(2, 2), col(0, 1), col(1, 2), col(2, 0)
 
 
-@njit(cache=True)
-def spectral_voigt(values: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> Voigt:
-    """sum_k values[k] v_k v_k^T in Voigt form."""
-    def entry(i, j):
-        return values[0] * v0[i] * v0[j] + values[1] * v1[i] * v1[j] + values[2] * v2[i] * v2[j]
-    return entry(0, 0), entry(1, 1), entry(2, 2), entry(0, 1), entry(1, 2), entry(2, 0)
+@point
+def sym_square(a: Voigt) -> Voigt:
+    """A A of the symmetric matrix with Voigt entries ``a``."""
+    a00, a11, a22, a01, a12, a02 = a
+    return (a00 * a00 + a01 * a01 + a02 * a02, a01 * a01 + a11 * a11 + a12 * a12,
+            a02 * a02 + a12 * a12 + a22 * a22, a00 * a01 + a01 * a11 + a02 * a12,
+            a01 * a02 + a11 * a12 + a12 * a22, a00 * a02 + a01 * a12 + a02 * a22)
 
 
-@njit(cache=True)
+@point
+def sym_inverse(a: Voigt) -> Voigt:
+    """Inverse of the symmetric matrix with Voigt entries ``a`` (adjugate over determinant)."""
+    a00, a11, a22, a01, a12, a02 = a
+    i00, i11, i22 = a11 * a22 - a12 * a12, a00 * a22 - a02 * a02, a00 * a11 - a01 * a01
+    i01, i12, i02 = a02 * a12 - a01 * a22, a01 * a02 - a00 * a12, a01 * a12 - a02 * a11
+    r = 1.0 / (a00 * i00 + a01 * i01 + a02 * i02)
+    return i00 * r, i11 * r, i22 * r, i01 * r, i12 * r, i02 * r
+
+
+@point
 def push_forward(F: np.ndarray, S: Voigt, sigma: np.ndarray) -> None:
     """Cauchy stress ``sigma`` (6,) = F S F^T / det F from the second Piola-Kirchhoff ``S``.
 
