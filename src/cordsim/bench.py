@@ -1,6 +1,8 @@
 """Solver benchmark: ns per element-cycle of the element + material kernel and of the whole
 cycle, ``full`` and ``reduced``, cord material (Ogden + 3 Prony terms, paper Table 1), at the
-requested mesh sizes and thread counts, with peak RSS, machine and commit.
+requested mesh sizes and thread counts: the rows of issue 9's table (kernel, whole cycle over
+kernel, bytes per element with all state, 2-thread speed-up), with peak RSS, the machine's load,
+machine and commit. Each figure is the best of ``--repeats`` timed runs.
 
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
@@ -13,6 +15,8 @@ element kernels once: that compile time is measured and reported per formulation
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import platform
 import resource
 import subprocess
@@ -53,7 +57,30 @@ def _engine(n_elements: int, formulation: str):
     return eng
 
 
-def measure(n_elements: int, formulation: str, threads: int, cycles: int) -> dict:
+def model_bytes_per_element(eng) -> float:
+    """Bytes of every array the engine holds (nodal, element, material state, contact), over the
+    element count: the memory one element costs, all state included."""
+    arrays = [v for v in vars(eng).values() if isinstance(v, np.ndarray)]
+    arrays += list(eng.out)
+    for p in eng.parts:
+        arrays += [p.elems, *p.state]
+    return sum(a.nbytes for a in arrays) / eng.hexes.shape[0]
+
+
+def _best_of(repeats: int, cycles: int, step) -> tuple[float, float]:
+    """(wall, process CPU) seconds per cycle, each the best of ``repeats`` runs of ``cycles``:
+    the minimum is the figure least disturbed by other work on the machine."""
+    wall = cpu = math.inf
+    for _ in range(repeats):
+        w0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(cycles):
+            step()
+        wall = min(wall, (time.perf_counter() - w0) / cycles)
+        cpu = min(cpu, (time.process_time() - c0) / cycles)
+    return wall, cpu
+
+
+def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeats: int) -> dict:
     """One benchmark record (the engine is compressed so the material does real work)."""
     numba.set_num_threads(threads)
     eng = _engine(n_elements, formulation)
@@ -63,22 +90,31 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int) -> dic
     compile_s = time.perf_counter() - t0
     for _ in range(3):
         eng.cycle()
-    t0 = time.perf_counter()
-    for _ in range(cycles):
-        eng.element_pass(eng.dt_half, eng.dt_half)
-    kernel = (time.perf_counter() - t0) / cycles
-    t0 = time.perf_counter()
-    for _ in range(cycles):
-        eng.cycle()
-    whole = (time.perf_counter() - t0) / cycles
+    kernel, kernel_cpu = _best_of(repeats, cycles,
+                                  lambda: eng.element_pass(eng.dt_half, eng.dt_half))
+    whole, _ = _best_of(repeats, cycles, eng.cycle)
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
+            "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
             "cycle_ns_per_element_cycle": whole / ne * 1e9,
+            "cycle_over_kernel": whole / kernel,
+            "bytes_per_element": model_bytes_per_element(eng),
             "first_cycle_s_incl_compile": compile_s,
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+            "load_average_1min": os.getloadavg()[0],
             "machine": f"{platform.node()} {platform.machine()} {platform.processor() or ''} "
-                       f"{numba.config.NUMBA_NUM_THREADS} threads available".strip(),
+                       f"{os.cpu_count()} cores".strip(),
             "commit": _commit()}
+
+
+def speedups(records: list[dict]) -> None:
+    """Add ``speedup_over_1_thread`` (kernel wall time) to each record that has a 1-thread twin."""
+    one = {(r["formulation"], r["elements"]): r["kernel_ns_per_element_cycle"]
+           for r in records if r["threads"] == 1}
+    for r in records:
+        base = one.get((r["formulation"], r["elements"]))
+        if base is not None:
+            r["speedup_over_1_thread"] = base / r["kernel_ns_per_element_cycle"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -87,24 +123,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--formulations", nargs="+", default=["full", "reduced"],
                     choices=["full", "reduced"])
-    ap.add_argument("--cycles", type=int, default=20)
+    ap.add_argument("--cycles", type=int, default=10, help="cycles per timed run")
+    ap.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported")
     ap.add_argument("--out", default="results/bench/solver.json")
     args = ap.parse_args(argv)
-    for key in ("elements", "threads"):
-        for v in getattr(args, key):
+    for key in ("elements", "threads", "cycles", "repeats"):
+        for v in np.atleast_1d(getattr(args, key)):
             if v < 1:
                 raise SystemExit(f"--{key} {v}: allowed >= 1")
-    records = []
-    for form in args.formulations:
-        for ne in args.elements:
-            for th in args.threads:
-                rec = measure(ne, form, th, args.cycles)
-                print(f"{form:8s} {rec['elements']:8d} el  {th} thr  kernel "
-                      f"{rec['kernel_ns_per_element_cycle']:8.1f} ns  cycle "
-                      f"{rec['cycle_ns_per_element_cycle']:8.1f} ns  first cycle "
-                      f"{rec['first_cycle_s_incl_compile']:.1f} s  RSS {rec['peak_rss_mb']:.0f} MB",
-                      file=sys.stderr)
-                records.append(rec)
+    records = [measure(ne, form, th, args.cycles, args.repeats)
+               for form in args.formulations for ne in args.elements for th in args.threads]
+    speedups(records)
+    print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
+          f"{'cycle/kernel':>12s} {'speed-up':>8s} {'B/element':>9s} {'RSS MB':>7s} {'load':>5s}",
+          file=sys.stderr)
+    for r in records:
+        print(f"{r['formulation']:11s} {r['elements']:8d} {r['threads']:3d} "
+              f"{r['kernel_ns_per_element_cycle']:9.0f} {r['kernel_cpu_ns_per_element_cycle']:8.0f} "
+              f"{r['cycle_over_kernel']:12.2f} {r.get('speedup_over_1_thread', math.nan):8.2f} "
+              f"{r['bytes_per_element']:9.0f} {r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}",
+              file=sys.stderr)
+    print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; CPU ns = process "
+          "CPU time (all threads) per element-cycle", file=sys.stderr)
     write_json(records, args.out)
     return 0
 

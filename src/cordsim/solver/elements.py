@@ -136,12 +136,39 @@ def _old_work(force, ge, ve, dt_prev):
     return s
 
 
+@njit(inline="always", cache=True)
+def _modal(modes, ue, c):
+    """Modal coefficients c (8, 3) of the nodal field ``ue`` (8, 3): c_m = 1/8 sum_a phi_m(a) u_a
+    (``modes`` = hex8.MODES)."""
+    for m in range(8):
+        for i in range(3):
+            acc = 0.0
+            for a in range(8):
+                acc += modes[m, a] * ue[a, i]
+            c[m, i] = 0.125 * acc
+
+
+@njit(inline="always", cache=True)
+def _natural_gradient(c, p, q, r, out):
+    """out[i, k] = du_i / dxi_k at the natural point (p, q, r) from the modal coefficients c:
+    d/dxi = c1 + c6 eta + c5 zeta + c7 eta zeta, and cyclically (hex8.MODES order)."""
+    for i in range(3):
+        out[i, 0] = c[1, i] + c[6, i] * q + c[5, i] * r + c[7, i] * q * r
+        out[i, 1] = c[2, i] + c[6, i] * p + c[4, i] * r + c[7, i] * p * r
+        out[i, 2] = c[3, i] + c[5, i] * p + c[4, i] * q + c[7, i] * p * q
+
+
 @njit(nogil=True, cache=False)
 def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
-               dt_mat, dt_prev,
-               dn_gauss, faces, out):
+               dt_mat, dt_prev, gauss_xi, modes, faces, out):
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
     (state row of element i, point g: i * 8 + g).
+
+    The kinematics run in the trilinear modal basis (:data:`cordsim.solver.hex8.MODES`): the
+    coordinates and velocities are transformed once per element, after which each Gauss point's
+    dX/dxi, dx/dxi and dv/dxi cost 27 multiply-adds each, and the nodal forces are gathered back
+    from 7 modal sums (f_a = sum_g sum_k dN_a/dxi_k P_gk, P_g = dv_g (dx/dxi)^-1 sigma_g), instead
+    of forming the 8 x 3 shape-function gradients at every point.
 
     x: coordinates at t_n; v: velocities at t_{n-1/2}; dt_mat: time since the last material
     update (np.inf: fully relaxed); dt_prev: the step that moved x from t_{n-1} (work increment).
@@ -151,18 +178,23 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
     xe0 = np.empty((8, 3))
     xe = np.empty((8, 3))
     ve = np.empty((8, 3))
+    cX = np.empty((8, 3))
+    cx = np.empty((8, 3))
+    cv = np.empty((8, 3))
     J0 = np.empty((3, 3))
     J0inv = np.empty((3, 3))
-    dndX = np.empty((8, 8, 3))
+    jx = np.empty((3, 3))
+    jxinv = np.empty((8, 3, 3))
+    vxi = np.empty((3, 3))
     F = np.empty((8, 3, 3))
-    Finv = np.empty((3, 3))
-    gx = np.empty((8, 8, 3))
     Jg = np.empty(8)
     wg = np.empty(8)
     Fb = np.empty((3, 3))
     sig = np.empty((8, 6))
     Lm = np.empty((3, 3))
     Fm = np.empty((3, 3))
+    P = np.empty((3, 3))
+    Q = np.empty((8, 3))
     fnew = np.empty((8, 3))
     for i in range(first, last):
         ge = elems[i]
@@ -170,45 +202,34 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
         _gather(hexes, ge, x, xe)
         _gather(hexes, ge, v, ve)
         old_dot = _old_work(force, ge, ve, dt_prev)
+        _modal(modes, xe0, cX)
+        _modal(modes, xe, cx)
+        _modal(modes, ve, cv)
         Lm[:] = 0.0
         Fm[:] = 0.0
         V0 = 0.0
         V = 0.0
         bad = False
         for g in range(8):
-            for r in range(3):
-                for s in range(3):
-                    acc = 0.0
-                    for a in range(8):
-                        acc += xe0[a, r] * dn_gauss[g, a, s]
-                    J0[r, s] = acc
+            p, q, r = gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2]
+            _natural_gradient(cX, p, q, r, J0)
             wg[g] = inv3(J0, J0inv)
-            for a in range(8):
-                for s in range(3):
-                    dndX[g, a, s] = (dn_gauss[g, a, 0] * J0inv[0, s] + dn_gauss[g, a, 1]
-                                     * J0inv[1, s] + dn_gauss[g, a, 2] * J0inv[2, s])
-            for r in range(3):
-                for s in range(3):
-                    acc = 0.0
-                    for a in range(8):
-                        acc += xe[a, r] * dndX[g, a, s]
-                    F[g, r, s] = acc
-            Jg[g] = inv3(F[g], Finv)
+            _natural_gradient(cx, p, q, r, jx)
+            dv = inv3(jx, jxinv[g])  # det(dx/dxi): the current volume weight of the point
+            Jg[g] = dv / wg[g]
             if not Jg[g] > 0.0:
                 bad = True
                 break
-            for a in range(8):
-                for s in range(3):
-                    gx[g, a, s] = (dndX[g, a, 0] * Finv[0, s] + dndX[g, a, 1] * Finv[1, s]
-                                   + dndX[g, a, 2] * Finv[2, s])
-            dv = Jg[g] * wg[g]
-            for r in range(3):
-                for s in range(3):
-                    acc = 0.0
-                    for a in range(8):
-                        acc += ve[a, r] * gx[g, a, s]
-                    Lm[r, s] += acc * dv
-                    Fm[r, s] += F[g, r, s] * wg[g]
+            for a in range(3):
+                for b in range(3):
+                    F[g, a, b] = jx[a, 0] * J0inv[0, b] + jx[a, 1] * J0inv[1, b] + \
+                        jx[a, 2] * J0inv[2, b]
+            _natural_gradient(cv, p, q, r, vxi)
+            for a in range(3):
+                for b in range(3):
+                    Lm[a, b] += (vxi[a, 0] * jxinv[g, 0, b] + vxi[a, 1] * jxinv[g, 1, b]
+                                 + vxi[a, 2] * jxinv[g, 2, b]) * dv
+                    Fm[a, b] += F[g, a, b] * wg[g]
             V0 += wg[g]
             V += dv
         if bad:
@@ -219,9 +240,9 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
         stored = 0.0
         for g in range(8):
             scale = (Jmean / Jg[g]) ** (1.0 / 3.0)
-            for r in range(3):
-                for s in range(3):
-                    Fb[r, s] = scale * F[g, r, s]
+            for a in range(3):
+                for b in range(3):
+                    Fb[a, b] = scale * F[g, a, b]
             c, w = kernel(params, state, i * 8 + g, Fb, dt_mat, sig[g])
             cmax = max(cmax, c)
             stored += w * wg[g]
@@ -232,16 +253,32 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
         cs = cmax / math.sqrt(mass_scale[ge])
         qv, Qdt = _bulk_viscosity(ctl.density * mass_scale[ge], length, cs, div_v,
                                   ctl.q1, ctl.q2)
-        fnew[:] = 0.0
+        Q[:] = 0.0
         for g in range(8):
+            p, q, r = gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2]
             dv = Jg[g] * wg[g]
             s0, s1, s2 = sig[g, 0] - qv, sig[g, 1] - qv, sig[g, 2] - qv
             s3, s4, s5 = sig[g, 3], sig[g, 4], sig[g, 5]
-            for a in range(8):
-                g0, g1, g2 = gx[g, a, 0], gx[g, a, 1], gx[g, a, 2]
-                fnew[a, 0] += (s0 * g0 + s3 * g1 + s5 * g2) * dv
-                fnew[a, 1] += (s3 * g0 + s1 * g1 + s4 * g2) * dv
-                fnew[a, 2] += (s5 * g0 + s4 * g1 + s2 * g2) * dv
+            for k in range(3):
+                j0, j1, j2 = jxinv[g, k, 0] * dv, jxinv[g, k, 1] * dv, jxinv[g, k, 2] * dv
+                P[k, 0] = j0 * s0 + j1 * s3 + j2 * s5
+                P[k, 1] = j0 * s3 + j1 * s1 + j2 * s4
+                P[k, 2] = j0 * s5 + j1 * s4 + j2 * s2
+            for d in range(3):
+                P0, P1, P2 = P[0, d], P[1, d], P[2, d]
+                Q[1, d] += P0
+                Q[2, d] += P1
+                Q[3, d] += P2
+                Q[4, d] += r * P1 + q * P2
+                Q[5, d] += r * P0 + p * P2
+                Q[6, d] += q * P0 + p * P1
+                Q[7, d] += q * r * P0 + p * r * P1 + p * q * P2
+        for a in range(8):
+            for d in range(3):
+                acc = 0.0
+                for m in range(1, 8):
+                    acc += modes[m, a] * Q[m, d]
+                fnew[a, d] = 0.125 * acc
         if not (math.isfinite(cmax) and math.isfinite(fnew.sum())):
             status[ge] = NOT_FINITE
             continue

@@ -82,6 +82,9 @@ class Engine:
 
         self.V0, self.B, self.gamma, nodal_volume, min_det = hex8.reference_geometry(
             self.X, self.hexes, hex8.DN_GAUSS, hex8.N_GAUSS, hex8.HOURGLASS_BASE)
+        if all(spec.formulation == "full" for spec in parts.values()):
+            # only the reduced element reads them: 256 B per element a full model need not hold
+            self.gamma = self.gamma[:0]
         bad = np.flatnonzero(min_det <= 0.0)
         if bad.size:
             e = int(bad[0])
@@ -160,7 +163,7 @@ class Engine:
         if p.spec.formulation == "full":
             full_cycle(m.kernel, m.params, p.state, p.controls, p.elems, first, last,
                        self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
-                       hex8.DN_GAUSS, hex8.FACES, self.out)
+                       hex8.GAUSS_XI, hex8.MODES, hex8.FACES, self.out)
         else:
             reduced_cycle(m.kernel, m.params, p.state, p.controls, p.elems, first, last,
                           self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,

@@ -45,6 +45,12 @@ def shape_derivatives(xi: np.ndarray) -> np.ndarray:
     return d
 
 
+#: the trilinear modes (8 modes, 8 nodes): u = sum_m c_m phi_m(xi) with phi = 1, xi, eta, zeta,
+#: eta zeta, zeta xi, xi eta, xi eta zeta, and c_m = (1/8) sum_a MODES[m, a] u_a
+MODES = np.stack([np.ones(8), NODE_XI[:, 0], NODE_XI[:, 1], NODE_XI[:, 2],
+                  NODE_XI[:, 1] * NODE_XI[:, 2], NODE_XI[:, 2] * NODE_XI[:, 0],
+                  NODE_XI[:, 0] * NODE_XI[:, 1], NODE_XI[:, 0] * NODE_XI[:, 1] * NODE_XI[:, 2]])
+
 #: dN/dxi at the 8 Gauss points (8 points, 8 nodes, 3) and at the centre (8, 3)
 DN_GAUSS = np.stack([shape_derivatives(p) for p in GAUSS_XI])
 DN_CENTRE = shape_derivatives(np.zeros(3))
