@@ -99,7 +99,8 @@ def schema_bounds(prop):
 
 
 @pytest.mark.parametrize("law, schema_def", [("ogden", "ogden"), ("linear_elastic", "linear_elastic"),
-                                             ("prony", "prony_term")])
+                                             ("prony", "prony_term"), ("damage", "damage"),
+                                             ("failure", "failure"), ("drainage", "drainage")])
 def test_schema_ranges_mirror_the_material_declarations(law, schema_def):
     """The schema and cordsim.materials.params declare the same keys and ranges (no drift)."""
     from cordsim.materials import PARAMETERS

@@ -22,6 +22,7 @@ SUFFIX_TO_SI: dict[str, float] = {
     "_ms": 1e-3,
     "_us": 1e-6,
     "_per_s": 1.0,
+    "_m4_per_N_s": 1.0,
     "_Pa": 1.0,
     "_kPa": 1e3,
     "_MPa": 1e6,

@@ -23,6 +23,30 @@ $defs:
     properties:
       reading: {enum: [overstress, normalized]}
       prony: {type: array, minItems: 1, maxItems: 6, items: {$ref: "#/$defs/prony_term"}}
+  damage:
+    type: object
+    additionalProperties: false
+    required: [softening, energy_scale_Pa, beta]
+    properties:
+      softening: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Ogden-Roxburgh 1/r"}
+      energy_scale_Pa: {type: number, exclusiveMinimum: 0, description: "Ogden-Roxburgh m, Pa"}
+      beta: {type: number, minimum: 0, description: "Ogden-Roxburgh beta"}
+  failure:
+    type: object
+    additionalProperties: false
+    required: [failure_strain, band_strain, residual]
+    properties:
+      failure_strain: {type: number, exclusiveMinimum: 0, description: "max principal engineering strain at onset"}
+      band_strain: {type: number, exclusiveMinimum: 0, description: "strain band of the softening"}
+      residual: {type: number, exclusiveMinimum: 0, maximum: 1, description: "stress fraction kept after failure"}
+  drainage:
+    type: object
+    additionalProperties: false
+    required: [nu_drained, permeability_m4_per_N_s, drainage_length_mm]
+    properties:
+      nu_drained: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "drained Poisson's ratio (<= the law's nu; checked in code)"}
+      permeability_m4_per_N_s: {type: number, exclusiveMinimum: 0, description: "hydraulic permeability, m^4/(N s)"}
+      drainage_length_mm: {type: number, exclusiveMinimum: 0, description: "drainage length, mm"}
   ogden:
     type: object
     additionalProperties: false
@@ -35,6 +59,9 @@ $defs:
       density_kg_m3: {$ref: "#/$defs/positive"}
       bulk_form: {enum: [paper, lsdyna]}
       viscoelastic: {$ref: "#/$defs/viscoelastic"}
+      damage: {$ref: "#/$defs/damage"}
+      failure: {$ref: "#/$defs/failure"}
+      drainage: {$ref: "#/$defs/drainage"}
   linear_elastic:
     type: object
     additionalProperties: false
@@ -45,6 +72,9 @@ $defs:
       nu: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5}
       density_kg_m3: {$ref: "#/$defs/positive"}
       viscoelastic: {$ref: "#/$defs/viscoelastic"}
+      damage: {$ref: "#/$defs/damage"}
+      failure: {$ref: "#/$defs/failure"}
+      drainage: {$ref: "#/$defs/drainage"}
   mesh_case:
     type: object
     additionalProperties: false

@@ -2,7 +2,8 @@
 
 ``build(spec)`` turns a validated configuration mapping into a :class:`Material`; laws are
 registered by name in :data:`LAWS`, and a ``viscoelastic:`` sub-mapping wraps the law in the QLV
-Prony recursion. Example::
+Prony recursion. The gap study's effect sub-mappings (``damage``, ``failure``, ``drainage``)
+switch to the law's variant kernel (:mod:`cordsim.materials.variant`). Example::
 
     >>> m = build({"model": "linear_elastic", "E_Pa": 39.3e6, "nu": 0.3, "density_kg_m3": 1130.0})
     >>> round(m.wave_speed0, 1)
@@ -17,8 +18,8 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import Any, NamedTuple
 
-from cordsim.materials import linear_elastic, ogden, viscoelastic
-from cordsim.materials.params import CHOICES, PARAMETERS, Param, validate
+from cordsim.materials import linear_elastic, ogden, variant, viscoelastic
+from cordsim.materials.params import CHOICES, PARAMETERS, Param, validate, validate_variants
 
 #: registry: name -> law module (``make_params``, ``small_strain_moduli``, ``kernel``, ``kernel_qlv``)
 LAWS: dict[str, ModuleType] = {"ogden": ogden, "linear_elastic": linear_elastic}
@@ -48,9 +49,17 @@ class Material:
 def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
     """Validate ``spec`` (``key`` names it in errors) and build its :class:`Material`."""
     law_spec, visco = validate(spec, key)
+    variants = validate_variants(spec, key)
     law = LAWS[spec["model"]]
     elastic = law.make_params(law_spec)
     K, mu0 = law.small_strain_moduli(elastic)
+    if variants:
+        p = variant.make_params(elastic, visco, (K, mu0), variants)
+        return Material("+".join((spec["model"], *variants)), law_spec.density, p,
+                        variant.KERNELS[spec["model"]],
+                        math.sqrt((K + 4.0 / 3.0 * p.qlv.shear_factor * mu0) / law_spec.density),
+                        None if visco is None else visco.reading,
+                        lambda n: variant.new_state(p, n))
     if visco is None:
         return Material(spec["model"], law_spec.density, elastic, law.kernel,
                         math.sqrt((K + 4.0 / 3.0 * mu0) / law_spec.density), None,

@@ -84,7 +84,32 @@ PARAMETERS: dict[str, tuple[Param, ...]] = {
         Param("G", "1", 0.0, 1.0, True, True, "normalised Prony shear coefficient G_i"),
         Param("beta_per_s", "1/s", 0.0, _INF, False, False, "Prony decay constant beta_i"),
     ),
+    # effect variants (cordsim.materials.variant); the gap study's literature ranges are
+    # narrower, in data/gap/effects.csv: these are only the bounds where each law is defined
+    "damage": (
+        Param("softening", "1", 0.0, 1.0, True, False,
+              "Ogden-Roxburgh 1/r: largest fractional loss of the isochoric stress"),
+        Param("energy_scale_Pa", "Pa", 0.0, _INF, False, False, "Ogden-Roxburgh m"),
+        Param("beta", "1", 0.0, _INF, True, False, "Ogden-Roxburgh beta (band grows with W_max)"),
+    ),
+    "failure": (
+        Param("failure_strain", "1", 0.0, _INF, False, False,
+              "maximum principal engineering strain at which softening starts"),
+        Param("band_strain", "1", 0.0, _INF, False, False, "strain band of the softening"),
+        Param("residual", "1", 0.0, 1.0, False, True, "stress fraction kept after failure"),
+    ),
+    "drainage": (
+        Param("nu_drained", "1", 0.0, 0.5, True, False,
+              "drained Poisson's ratio (<= the law's nu)"),
+        Param("permeability_m4_per_N_s", "m^4/(N s)", 0.0, _INF, False, False,
+              "hydraulic permeability"),
+        Param("drainage_length_mm", "mm", 0.0, _INF, False, False,
+              "drainage path length to a free surface"),
+    ),
 }
+
+#: optional effect sub-mappings of a material spec, in the order the variant kernel applies them
+VARIANTS = ("damage", "failure", "drainage")
 
 #: string keys of each law (and of the viscoelastic wrapper); the first option is the default
 #: (``bulk_form: paper``); ``reading`` is required
@@ -128,7 +153,36 @@ class ViscoelasticSpec:
     beta: tuple[float, ...]
 
 
+@dataclass(frozen=True)
+class DamageSpec:
+    """Ogden-Roxburgh softening, SI: 1/r, m (Pa), beta."""
+
+    softening: float
+    energy_scale: float
+    beta: float
+
+
+@dataclass(frozen=True)
+class FailureSpec:
+    """Tearing: onset strain, strain band, residual stress fraction (all dimensionless)."""
+
+    failure_strain: float
+    band_strain: float
+    residual: float
+
+
+@dataclass(frozen=True)
+class DrainageSpec:
+    """Poro-viscous drainage, SI: drained Poisson's ratio, permeability (m^4/(N s)), drainage
+    length (m)."""
+
+    nu_drained: float
+    permeability: float
+    drainage_length: float
+
+
 _LAW_SPECS = {"ogden": OgdenSpec, "linear_elastic": LinearElasticSpec}
+_VARIANT_SPECS = {"damage": DamageSpec, "failure": FailureSpec, "drainage": DrainageSpec}
 
 
 def validate(spec: Mapping[str, Any], key: str) -> tuple[OgdenSpec | LinearElasticSpec,
@@ -139,10 +193,28 @@ def validate(spec: Mapping[str, Any], key: str) -> tuple[OgdenSpec | LinearElast
         raise ValueError(f"{key} = {spec!r}: must be a mapping")
     model = Choice("model", tuple(_LAW_SPECS), "material law").check(spec.get("model"),
                                                                     f"{key}.model")
-    values = _section(spec, key, PARAMETERS[model], CHOICES[model], extra=("model", "viscoelastic"))
+    values = _section(spec, key, PARAMETERS[model], CHOICES[model],
+                      extra=("model", "viscoelastic", *VARIANTS))
     law = _LAW_SPECS[model](**{split_unit(k)[0]: v for k, v in values.items()})
     visco = spec.get("viscoelastic")
     return law, None if visco is None else _viscoelastic(visco, f"{key}.viscoelastic")
+
+
+def validate_variants(spec: Mapping[str, Any], key: str
+                      ) -> dict[str, DamageSpec | FailureSpec | DrainageSpec]:
+    """The effect sub-mappings (``damage``, ``failure``, ``drainage``) present in a material
+    mapping already checked by :func:`validate`, as SI dataclasses in :data:`VARIANTS` order."""
+    out: dict[str, DamageSpec | FailureSpec | DrainageSpec] = {}
+    for name in VARIANTS:
+        if name in spec:
+            params = PARAMETERS[name]
+            values = _section(spec[name], f"{key}.{name}", params, ())
+            out[name] = _VARIANT_SPECS[name](*(values[p.key] for p in params))
+    drainage = out.get("drainage")
+    if drainage is not None and drainage.nu_drained > spec["nu"]:
+        raise ValueError(f"{key}.drainage.nu_drained = {drainage.nu_drained!r}: must be <= "
+                         f"{key}.nu = {spec['nu']!r} (draining cannot stiffen the volume)")
+    return out
 
 
 def _viscoelastic(spec: Any, key: str) -> ViscoelasticSpec:

@@ -1,0 +1,162 @@
+"""Effect variants: one composed kernel per base law that adds the gap study's effects.
+
+A material spec with any of the sub-mappings ``damage`` (:mod:`cordsim.materials.damage`),
+``failure`` (:mod:`cordsim.materials.failure`) or ``drainage``
+(:mod:`cordsim.materials.poroviscous`) is built with the variant kernel of its law; without them
+it keeps the law's own kernels, so the baseline never pays for the variants. The variant kernel
+transforms the base law's PK2 split, in this order, and then runs the QLV recursion
+(:func:`cordsim.materials.viscoelastic.qlv_update`, with zero Prony terms for an elastic law):
+
+    split = law.pk2_split(elastic, F, shear_factor)
+    damage:   S_iso <- eta S_iso                       (state W_max)
+    failure:  S_iso, S_vol (if tensile) <- s S          (state kappa)
+    drainage: S_vol <- f S_vol + (1 - f) H_vol          (state S_vol_prev, H_vol)
+    QLV:      S = S_vol + S_iso-weights + sum G_i H_i,  sigma = F S F^T / J
+
+so any combination composes (two effects on the cord at once, a QLV cord with damage and
+drainage, an elastic pia with failure) and an extra Prony term is just one more QLV term. An
+effect that is absent or at its off value has ``None`` parameters, and its step is then removed
+at compile time (the ``@overload`` dispatch below): Numba compiles, and caches, one
+specialisation per combination in use, so an off part costs nothing and the result equals the
+base kernel's bit for bit (every step is inlined: a call layer costs ~1/3 of a law's time).
+Kernels are module-level ``@njit(cache=True)`` functions, one per law,
+because Numba's disk cache never hits for closures over jitted functions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, types
+from numba.extending import overload
+
+from cordsim.materials import damage, failure, linear_elastic, ogden, poroviscous, viscoelastic
+from cordsim.materials.params import ViscoelasticSpec
+from cordsim.materials.viscoelastic import QLVParams, qlv_update
+
+
+class VariantParams(NamedTuple):
+    """Kernel parameters: the QLV wrapper (around the law's params) and each effect's params
+    (None when the effect is absent or off)."""
+
+    qlv: QLVParams
+    damage: damage.DamageParams | None
+    failure: failure.FailureParams | None
+    drainage: poroviscous.DrainageParams | None
+
+
+class VariantState(NamedTuple):
+    """Per integration point: the QLV state (``S_dev_prev`` (n, 6), ``H`` (n, n_terms, 6)) and
+    the effects' state, each (n, width) with width 0 when the effect is off: ``W_max`` (n, 1)
+    maximum isochoric energy (J/m^3), ``kappa`` (n, 1) maximum principal strain seen,
+    ``S_vol_prev`` and ``H_vol`` (n, 6) the volumetric stress and its drainage history."""
+
+    S_dev_prev: np.ndarray
+    H: np.ndarray
+    W_max: np.ndarray
+    kappa: np.ndarray
+    S_vol_prev: np.ndarray
+    H_vol: np.ndarray
+
+
+def _damage(pd, state, q, F, split, shear_factor):
+    """The damage step of the split (implemented for njit below; identity when ``pd`` is None)."""
+
+
+def _failure(pf, state, q, F, split):
+    """The failure step of the split (implemented for njit below; identity when ``pf`` is None)."""
+
+
+def _drainage(pv, state, q, dt, split):
+    """The drainage step of the split (implemented for njit below; identity when ``pv`` is None)."""
+
+
+@overload(_damage, inline="always")
+def _damage_impl(pd, state, q, F, split, shear_factor):
+    if isinstance(pd, types.NoneType):
+        return lambda pd, state, q, F, split, shear_factor: split
+
+    def impl(pd, state, q, F, split, shear_factor):
+        S_iso, S_vol, m, w_vol, w_iso = split
+        S_iso, m, w_iso = damage.soften(pd, state.W_max, q, F, S_iso, m, w_iso, shear_factor)
+        return S_iso, S_vol, m, w_vol, w_iso
+    return impl
+
+
+@overload(_failure, inline="always")
+def _failure_impl(pf, state, q, F, split):
+    if isinstance(pf, types.NoneType):
+        return lambda pf, state, q, F, split: split
+
+    def impl(pf, state, q, F, split):
+        S_iso, S_vol, m, w_vol, w_iso = split
+        S_iso, S_vol, w_vol, w_iso = failure.degrade(pf, state.kappa, q, F, S_iso, S_vol, w_vol,
+                                                     w_iso)
+        return S_iso, S_vol, m, w_vol, w_iso
+    return impl
+
+
+@overload(_drainage, inline="always")
+def _drainage_impl(pv, state, q, dt, split):
+    if isinstance(pv, types.NoneType):
+        return lambda pv, state, q, dt, split: split
+
+    def impl(pv, state, q, dt, split):
+        S_iso, S_vol, m, w_vol, w_iso = split
+        S_vol, w_vol = poroviscous.relax(pv, state.S_vol_prev, state.H_vol, q, dt, S_vol, w_vol)
+        return S_iso, S_vol, m, w_vol, w_iso
+    return impl
+
+
+@njit(cache=True, inline="always")
+def variant_update(p, state, q, F, dt, sigma, split):
+    """The variant contract kernel body around the law's PK2 ``split``; returns (c, w)."""
+    split = _damage(p.damage, state, q, F, split, p.qlv.shear_factor)
+    split = _failure(p.failure, state, q, F, split)
+    split = _drainage(p.drainage, state, q, dt, split)
+    return qlv_update(p.qlv, state, q, F, dt, sigma, split)
+
+
+@njit(cache=True)
+def ogden_kernel(p, state, q, F, dt, sigma):
+    """Contract kernel: Ogden law with effects (``p`` is VariantParams around OgdenParams)."""
+    return variant_update(p, state, q, F, dt, sigma,
+                          ogden.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
+
+
+@njit(cache=True)
+def linear_elastic_kernel(p, state, q, F, dt, sigma):
+    """Contract kernel: St. Venant-Kirchhoff with effects (VariantParams around its params)."""
+    return variant_update(p, state, q, F, dt, sigma,
+                          linear_elastic.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
+
+
+#: law name -> variant kernel
+KERNELS = {"ogden": ogden_kernel, "linear_elastic": linear_elastic_kernel}
+
+_ELASTIC = ViscoelasticSpec("overstress", (), ())  # zero Prony terms: the elastic law itself
+
+
+def make_params(elastic: NamedTuple, visco: ViscoelasticSpec | None, moduli: tuple[float, float],
+                variants: Mapping[str, object]) -> VariantParams:
+    """Kernel parameters from the law's params, its QLV spec (None: elastic), its small-strain
+    moduli (K, mu0) and the validated effect specs (``params.validate_variants``)."""
+    K, mu0 = moduli
+    return VariantParams(
+        qlv=viscoelastic.make_params(elastic, visco or _ELASTIC),
+        damage=damage.make_params(variants["damage"]) if "damage" in variants else None,
+        failure=failure.make_params(variants["failure"]) if "failure" in variants else None,
+        drainage=(poroviscous.make_params(variants["drainage"], K, mu0)
+                  if "drainage" in variants else None))
+
+
+def new_state(p: VariantParams, n_points: int) -> VariantState:
+    """Zero state (the reference configuration is stress-free and undamaged)."""
+    def width(params: NamedTuple | None, n: int) -> np.ndarray:
+        return np.zeros((n_points, 0 if params is None else n))
+    return VariantState(S_dev_prev=np.zeros((n_points, 6)),
+                        H=np.zeros((n_points, p.qlv.G.shape[0], 6)),
+                        W_max=width(p.damage, 1), kappa=width(p.failure, 1),
+                        S_vol_prev=width(p.drainage, 6), H_vol=width(p.drainage, 6))
