@@ -1,5 +1,9 @@
 """Command line: ``cordsim run SCENARIO.yaml`` runs a model described in a file and writes its
-results dataset (netCDF, atomically). Subcommands are registered in :data:`COMMANDS`.
+results dataset (netCDF, atomically); ``cordsim diagnose EXPERIMENT_DIR --out OUT_DIR`` runs the
+sim-to-real gap diagnosis on digitised (or virtual) curves; ``cordsim virtual-experiment --effect
+NAME [--params K=V ...] --seed N --out DIR`` makes a virtual data set with a hidden effect
+(docs/gap.md). Subcommands are registered in :data:`COMMANDS`; a bad value stops with one line
+naming the option, the value and what is allowed (exit status 2).
 
 Scenario file (unit suffixes as everywhere in the configuration)::
 
@@ -99,9 +103,82 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_config(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", action="append", default=[], metavar="FILE",
+                   help="configuration file(s), merged in order (default config/config.yaml)")
+
+
+def _add_diagnose(p: argparse.ArgumentParser) -> None:
+    p.add_argument("experiment_dir", help="folder with impact/*.csv and/or indentation/*.csv")
+    p.add_argument("--out", required=True, help="folder for gap_report.json, .md and figures")
+    p.add_argument("--library", default=None,
+                   help="folder of library runs (default results/gap/library)")
+    _add_config(p)
+
+
+def _reported(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """A handler whose ValueError (bad option or input) becomes one line and exit status 2."""
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return handler(args)
+        except ValueError as err:
+            print(f"cordsim {args.command}: error: {err}", file=sys.stderr)
+            return 2
+    return run
+
+
+def _cmd_diagnose(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from cordsim.gap import pipeline
+    if not Path(args.experiment_dir).is_dir():
+        raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
+    cfg = pipeline.load_config(args.config)
+    library = pipeline.load_library(args.library or pipeline.REPO / "results/gap/library")
+    rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
+                                pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
+                                cfg["gap"]["library"]["smoothing"])
+    print(f"cause: {rep['cause']} ({rep['cause_reason']}); report in {args.out}")
+    return 0
+
+
+def _add_virtual(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--effect", action="append", required=True, metavar="NAME",
+                   help="hidden effect (none, a candidate or an outside one; twice for two)")
+    p.add_argument("--params", nargs="*", default=[], metavar="K=V",
+                   help="effect parameter values (effect.param=V with two effects); missing "
+                        "ones are drawn from their ranges with the seed")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--out", required=True, help="folder: experiment/ (trials) and truth/")
+    p.add_argument("--mesh-dir", default=None, help="folder of mesh .npz files")
+    _add_config(p)
+
+
+def _cmd_virtual(args: argparse.Namespace) -> int:
+    from cordsim.gap import pipeline, space
+    from cordsim.gap.virtual_experiment import parse_params
+    names = [e for e in args.effect if e != space.BASELINE]
+    if len(names) > 2 or len(set(names)) != len(names):
+        raise ValueError(f"--effect {args.effect}: give none, one effect, or two different ones")
+    for n in names:
+        space.effect_by_name(n)
+    if args.seed < 0:
+        raise ValueError(f"--seed {args.seed}: must be >= 0")
+    effects = parse_params(args.params, names)
+    cfg = pipeline.load_config(args.config)
+    truth = pipeline.virtual_experiment(args.out, effects, args.seed, cfg, args.mesh_dir)
+    print(f"virtual experiment ({truth['label']}): {len(truth['trials'])} specimens in "
+          f"{args.out}/experiment; truth in {args.out}/truth")
+    return 0
+
+
 #: subcommand name -> (help, argument adder, handler)
 COMMANDS: dict[str, tuple[str, Callable, Callable]] = {
     "run": ("run a scenario file", lambda p: p.add_argument("scenario"), _cmd_run),
+    "diagnose": ("sim-to-real gap diagnosis of an experiment folder", _add_diagnose,
+                 _reported(_cmd_diagnose)),
+    "virtual-experiment": ("virtual trials with a hidden effect (labelled virtual)",
+                           _add_virtual, _reported(_cmd_virtual)),
 }
 
 

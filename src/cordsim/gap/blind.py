@@ -1,0 +1,104 @@
+"""The blind suite: seeded virtual experiments with withheld effects, scored against their truth.
+
+Each case of ``gap.blind.cases`` names its hidden effects (none, a candidate, an effect outside the
+candidate list, or two at once; parameter values given or drawn with the seed). The workflow
+makes its virtual data set, diagnoses it without the truth, and only then :func:`score_case`
+opens the truth. Correct means: ``none`` for no effect, the candidate for a candidate,
+``unexplained`` for an outside effect, the pair (``a+b``) for two candidates (one of the two
+is counted as ``partial``). :func:`summary` is the table results/tables/gap_blind.csv;
+:func:`confusion` and :func:`figure` the confusion table and the shrinkage on held-out trials.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
+from cordsim.gap.space import BASELINE  # noqa: E402
+
+
+def truth_class(effects: Mapping[str, Any]) -> tuple[str, str]:
+    """(class, expected cause) of a hidden-effect set: none / candidate / outside / combined."""
+    names = sorted(effects)
+    if not names:
+        return "none", BASELINE
+    if len(names) == 1:
+        return (("candidate", names[0]) if names[0] in CANDIDATES else ("outside", "unexplained"))
+    if all(n in CANDIDATES for n in names):
+        return "combined", "+".join(names)
+    return "combined_outside", "unexplained"
+
+
+def _pair(name: str) -> str:
+    return "+".join(sorted(name.split("+"))) if name not in (BASELINE, "unexplained") else name
+
+
+def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any]) -> dict[str, Any]:
+    """One row of the suite's table."""
+    cls, expected = truth_class(truth["effects"])
+    cause = _pair(report["cause"])
+    outcome = "correct" if cause == expected else (
+        "partial" if cls == "combined" and cause in expected.split("+") else "wrong")
+    s = report["shrinkage"]
+    row = {"case": name, "truth_class": cls, "truth": truth["label"], "expected": expected,
+           "cause": cause, "best_candidate": _pair(report["best_candidate"]), "outcome": outcome,
+           "gap_calibration_before": s["before"]["calibration"]["total_rel_rms"],
+           "gap_calibration_after": s["after"]["calibration"]["total_rel_rms"],
+           "gap_held_out_before": s["before"].get("held_out", {}).get("total_rel_rms", np.nan),
+           "gap_held_out_after": s["after"].get("held_out", {}).get("total_rel_rms", np.nan),
+           "source": "virtual"}
+    top = next((r for r in report["ranking"] if _pair(r["model"]) == expected), None)
+    if top is not None:  # the fitted values of the true model against the truth
+        errs = []
+        for eff, vals in truth["effects"].items():
+            for par, v in vals.items():
+                key = f"{eff}.{par}"
+                if key in top["parameters"]:
+                    p = next(q for q in {**CANDIDATES, **OUTSIDE}[eff].parameters
+                             if q.name == par)
+                    errs.append(abs(top["parameters"][key] - v) / (p.high - p.low))
+        row["true_model_delta_bic"] = top["delta_bic"]
+        row["param_error_rel_range_max"] = max(errs) if errs else np.nan
+    return row
+
+
+def summary(rows: Sequence[Mapping[str, Any]]) -> pd.DataFrame:
+    """The suite table, sorted by case, with a last row of rates per outcome."""
+    df = pd.DataFrame(list(rows)).sort_values("case").reset_index(drop=True)
+    return df
+
+
+def confusion(df: pd.DataFrame) -> pd.DataFrame:
+    """Counts of cause (columns) per expected answer (rows)."""
+    return pd.crosstab(df["expected"], df["cause"])
+
+
+def figure(df: pd.DataFrame):
+    """Confusion table and held-out gap before / after per case (virtual data)."""
+    conf = confusion(df)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    a1.imshow(conf.values, cmap="Blues")
+    a1.set_xticks(range(conf.shape[1]), conf.columns, rotation=45, ha="right", fontsize=7)
+    a1.set_yticks(range(conf.shape[0]), conf.index, fontsize=7)
+    for (i, j), v in np.ndenumerate(conf.values):
+        a1.text(j, i, str(v), ha="center", va="center", fontsize=8)
+    a1.set(xlabel="diagnosed cause", ylabel="expected (withheld truth)",
+           title=f"{(df.outcome == 'correct').sum()} of {len(df)} correct")
+    x = np.arange(len(df))
+    a2.bar(x - 0.2, df.gap_held_out_before, 0.4, label="baseline")
+    a2.bar(x + 0.2, df.gap_held_out_after, 0.4, label="with the chosen model")
+    a2.set_xticks(x, df.case, rotation=60, ha="right", fontsize=7)
+    a2.set(ylabel="held-out gap (relative RMS)", title="shrinkage on held-out trials")
+    a2.legend(fontsize=7)
+    fig.suptitle("Blind suite of the gap diagnosis on virtual experiments (not measured data)",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig

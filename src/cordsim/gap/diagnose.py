@@ -1,0 +1,252 @@
+"""The diagnosis: where the gap lies, which candidate explains it, and how far it shrinks.
+
+:func:`diagnose` takes trials (:mod:`cordsim.gap.trials`), the emulators of the library
+(:func:`emulators_from_library`) and the settings (``gap.diagnosis``) and returns the report:
+
+* ``where``: the fitted baseline's misfit split by channel and phase (:mod:`cordsim.gap.where`)
+  over all trials, with ratings, durations and peaks per case;
+* ``ranking``: the baseline, every candidate (and, with ``pairs``, every pair of candidates)
+  fitted on the calibration trials only: fitted values, BIC with AR(1) residuals and effective
+  sample size, the difference to the baseline and each parameter's identifiability;
+* ``cause``: ``none`` when the baseline's calibration misfit is within ``gap_threshold``
+  (relative RMS; the resolution set by noise, discretisation and emulator error); otherwise the
+  best candidate by BIC when it beats the baseline by ``bic_margin``, leaves at most
+  ``residual_fraction`` of the calibration gap (or less than ``gap_threshold``) and shrinks the
+  held-out gap; else ``unexplained`` (the best candidate is still reported, as partial);
+* ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
+  on the calibration and the held-out trials (other cases, never used in fitting: only their
+  timing offsets are refitted).
+
+The truth of a virtual experiment is never an input: only the trial files are.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from cordsim.gap import emulator, space, stats
+from cordsim.gap.fit import (FitResult, Predictor, fit_model, model_for, refit_offsets,
+                             residuals)
+from cordsim.gap.library import Case, load_runs
+from cordsim.gap.trials import Trial
+from cordsim.gap.where import case_metrics, gap_split, model_at
+
+log = logging.getLogger(__name__)
+
+
+def _check(key: str, value: Any, ok: bool, allowed: str) -> None:
+    if not ok:
+        raise ValueError(f"gap.diagnosis.{key} = {value!r} is out of range; allowed: {allowed}")
+
+
+@dataclass(frozen=True)
+class DiagnosisSettings:
+    """``gap.diagnosis`` in SI: calibration case keys, candidates, thresholds, fit controls."""
+
+    calibration: tuple[str, ...]
+    candidates: tuple[str, ...]
+    pairs: bool = True
+    tau_max: float = 0.5e-3
+    split_compression: float = 0.6
+    gap_threshold: float = 0.03
+    bic_margin: float = 10.0
+    residual_fraction: float = 0.35
+    max_rel_se: float = 0.25
+    n_starts: int = 4
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        _check("calibration", self.calibration, len(self.calibration) > 0, "at least one case")
+        for c in self.calibration:
+            Case.from_key(c)
+        for c in self.candidates:
+            space.effect_by_name(c)
+        _check("timing_offset_max_ms", self.tau_max * 1e3, 0 <= self.tau_max <= 5e-3, "[0, 5]")
+        _check("split_compression", self.split_compression, 0 < self.split_compression < 1,
+               "(0, 1)")
+        _check("gap_threshold", self.gap_threshold, 0 < self.gap_threshold < 1, "(0, 1)")
+        _check("bic_margin", self.bic_margin, self.bic_margin >= 0, ">= 0")
+        _check("residual_fraction", self.residual_fraction, 0 < self.residual_fraction <= 1,
+               "(0, 1]")
+        _check("max_rel_se", self.max_rel_se, 0 < self.max_rel_se <= 1, "(0, 1]")
+        _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
+
+    @classmethod
+    def from_config(cls, section: Mapping[str, Any], candidates: Sequence[str]
+                    ) -> DiagnosisSettings:
+        allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
+                   "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
+                   "seed"}
+        unknown = sorted(set(section) - allowed)
+        _check("keys", unknown, not unknown, f"{sorted(allowed)}")
+        kw = {k: v for k, v in section.items() if k not in ("timing_offset_max_ms",
+                                                             "calibration")}
+        return cls(calibration=tuple(section["calibration"]), candidates=tuple(candidates),
+                   tau_max=1e-3 * section.get("timing_offset_max_ms", 0.5), **kw)
+
+
+def emulators_from_library(datasets: Mapping[str, xr.Dataset],
+                           nuisance: Mapping[str, tuple[float, float]], smoothing: float = 0.0
+                           ) -> tuple[dict[tuple[str, str], emulator.Emulator],
+                                      dict[str, dict[str, Any]]]:
+    """Emulators by (effect, case) from the library's training runs, and their validation on
+    the library's validation runs (``<effect>/<case>`` -> RMS and max error, share of peak)."""
+    groups = load_runs(datasets)
+    ems, checks = {}, {}
+    for (effect, case, design), g in sorted(groups.items()):
+        if design != "d":
+            continue
+        dims = space.dimensions(effect, nuisance, Case.from_key(case).channel)
+        ems[(effect, case)] = emulator.fit(dims, g["x"], g["points"], g["Y"], smoothing)
+        val = groups.get((effect, case, "v"))
+        if val is not None:
+            v = emulator.validate(ems[(effect, case)], val["points"], val["Y"])
+            checks[f"{effect}/{case}"] = {**asdict(v), "n_train": len(g["points"]),
+                                          "kind": ems[(effect, case)].kind}
+    return ems, checks
+
+
+def _model_names(settings: DiagnosisSettings) -> list[str]:
+    names = [space.BASELINE, *settings.candidates]
+    if settings.pairs:
+        names += [f"{a}+{b}" for a, b in itertools.combinations(settings.candidates, 2)]
+    return names
+
+
+def _ident(fit: FitResult) -> dict[str, Any]:
+    if fit.identifiability is None:
+        return {}
+    i = fit.identifiability
+    return {n: {"rel_std_error": se if math.isfinite(se) else None, "identifiable": ok}
+            for n, se, ok in zip(i.names, i.rel_std_error, i.identifiable)
+            if not n.startswith("tau[")}
+
+
+def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulator.Emulator],
+             settings: DiagnosisSettings) -> dict[str, Any]:
+    """The report (a JSON-ready mapping) of one data set; see the module docstring."""
+    cal = [t for t in trials if t.case.key in settings.calibration]
+    held = [t for t in trials if t.case.key not in settings.calibration]
+    _check("calibration", list(settings.calibration), bool(cal),
+           f"cases present in the data: {sorted({t.case.key for t in trials})}")
+    missing = sorted({t.case.key for t in trials} - {c for _, c in emulators})
+    if missing:
+        raise ValueError(f"the library has no runs for case(s) {missing} of the data; "
+                         f"library cases: {sorted({c for _, c in emulators})}")
+    fits: dict[str, FitResult] = {}
+    preds: dict[str, Predictor] = {}
+    for name in _model_names(settings):
+        pred = Predictor(model_for(name), emulators)
+        preds[name] = pred
+        fits[name] = fit_model(pred, cal, settings.tau_max, settings.n_starts, settings.seed,
+                               max_rel_se=settings.max_rel_se)
+        log.info("%s: BIC %.1f (k = %d, n_eff = %.0f)", name, fits[name].bic, fits[name].k,
+                 fits[name].n_eff)
+
+    def evaluate(name: str) -> dict[str, Any]:
+        out = {"calibration": gap_split(cal, fits[name].residuals, settings.split_compression)}
+        if held:
+            taus, res = refit_offsets(preds[name], held, fits[name].values, settings.tau_max)
+            out["held_out"] = gap_split(held, res, settings.split_compression)
+            out["_held_taus"] = taus
+        return out
+
+    base = evaluate(space.BASELINE)
+    ranking = []
+    for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
+        ranking.append({
+            "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
+            "delta_bic": f.bic - fits[space.BASELINE].bic,
+            "parameters": {k: v for k, v in f.values.items() if "." in k},
+            "nuisances": {k: v for k, v in f.values.items() if "." not in k},
+            "identifiability": _ident(f),
+            "calibration_rel_rms": gap_split(cal, f.residuals,
+                                             settings.split_compression)["total_rel_rms"]})
+    gap_before = base["calibration"]["total_rel_rms"]
+    best = next((r for r in ranking if r["model"] != space.BASELINE), None)
+    chosen = best["model"] if best else space.BASELINE
+    after = evaluate(chosen)
+    if gap_before <= settings.gap_threshold or best is None:
+        cause, reason = space.BASELINE, (f"calibration gap {gap_before:.4f} <= gap_threshold "
+                                         f"{settings.gap_threshold}")
+    else:
+        held_ok = (not held or after["held_out"]["total_rel_rms"]
+                   < base["held_out"]["total_rel_rms"])
+        small = best["calibration_rel_rms"] <= max(settings.gap_threshold,
+                                                    settings.residual_fraction * gap_before)
+        if best["delta_bic"] > -settings.bic_margin:
+            cause, reason = "unexplained", (f"best candidate {chosen}: delta BIC "
+                                            f"{best['delta_bic']:.1f} > -{settings.bic_margin}")
+        elif not small:
+            cause, reason = "unexplained", (
+                f"best candidate {chosen} leaves {best['calibration_rel_rms']:.4f} of "
+                f"{gap_before:.4f} (more than residual_fraction {settings.residual_fraction} "
+                f"and gap_threshold {settings.gap_threshold})")
+        elif not held_ok:
+            cause, reason = ("unexplained",
+                             f"best candidate {chosen} does not shrink the held-out gap")
+        else:
+            cause, reason = chosen, (f"delta BIC {best['delta_bic']:.1f}, calibration gap "
+                                     f"{gap_before:.4f} -> {best['calibration_rel_rms']:.4f}")
+    shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
+              "after": {k: v for k, v in after.items() if not k.startswith("_")}}
+    base_fit = _with_held(fits[space.BASELINE], preds[space.BASELINE], held, base)
+    chosen_fit = _with_held(fits[chosen], preds[chosen], held, after)
+    label = "virtual" if any(t.source == "virtual" for t in trials) else "digitised"
+    return {
+        "data_source": label,
+        "calibration_cases": sorted({t.case.key for t in cal}),
+        "held_out_cases": sorted({t.case.key for t in held}),
+        "n_trials": len(trials),
+        "where": {**gap_split(trials, base_fit.residuals, settings.split_compression),
+                  "cases": case_metrics(preds[space.BASELINE], base_fit, trials),
+                  "noise_rel": noise_level(trials)},
+        "ranking": ranking,
+        "cause": cause, "cause_reason": reason, "best_candidate": chosen,
+        "shrinkage": shrink,
+        "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
+        "settings": {**asdict(settings), "tau_max_s": settings.tau_max},
+        "_curves": _curves(trials, {space.BASELINE: (preds[space.BASELINE], base_fit),
+                                    chosen: (preds[chosen], chosen_fit)}),
+    }
+
+
+def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
+    """Per channel: the measurement noise sd estimated from the data alone (third differences,
+    :func:`cordsim.gap.stats.noise_sd`, mean over trials) as a share of the channel's peak --
+    the floor under any relative RMS gap."""
+    out = {}
+    for ch in sorted({t.case.channel for t in trials}):
+        group = [t for t in trials if t.case.channel == ch]
+        peak = max(float(np.max(np.abs(t.y))) for t in group)
+        out[ch] = float(np.mean([stats.noise_sd(t.y) for t in group])) / peak
+    return out
+
+
+def _with_held(fit: FitResult, pred: Predictor, held: Sequence[Trial],
+               ev: Mapping[str, Any]) -> FitResult:
+    """The fit with the held-out trials' offsets and residuals added (for metrics, figures)."""
+    if not held:
+        return fit
+    taus = {**fit.taus, **ev["_held_taus"]}
+    res = {**fit.residuals, **residuals(pred, held, fit.values, taus)}
+    return FitResult(fit.model, fit.values, fit.unit, taus, res, fit.loglik, fit.k, fit.n_eff,
+                     fit.bic, fit.sigma, fit.identifiability, fit.cost)
+
+
+def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitResult]]
+            ) -> dict[str, Any]:
+    """Per trial: data and each model at the trial's abscissae (for the figures)."""
+    return {t.name: {"case": t.case.key, "x": t.x, "y": t.y,
+                     **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
+
+
+__all__ = ["DiagnosisSettings", "diagnose", "emulators_from_library"]

@@ -1,0 +1,219 @@
+"""Fitting a model (baseline, one effect, or two) to trials through the emulators.
+
+A model's prediction for a case is its emulator's curve at the point (effect parameters +
+simulated nuisances). Two effects at once are predicted by first-order superposition of their
+changes from the baseline, y_a + y_b - y_0 (the library holds single effects only; the error of
+that approximation is part of what the blind suite's combined cases measure). Each impact trial
+also gets its own timing offset tau (the model curve is read at t - tau): the experiments'
+zero-time is set by first contact, which a 4,500 Hz camera places only to within a sample or so.
+
+Fit: bounded least squares (:func:`scipy.optimize.least_squares`, trf) in unit-cube
+coordinates from several seeded starts, with residuals scaled per channel (two passes: first by
+1% of the channel's peak, then by each channel's RMS misfit from the first pass, so a channel
+with larger noise does not dominate). The fitted model is scored with the AR(1) likelihood and
+BIC of :mod:`cordsim.gap.stats`, and its parameters' identifiability from the Fisher
+information at the optimum.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.stats import qmc
+
+from cordsim.gap import stats
+from cordsim.gap.emulator import Emulator
+from cordsim.gap.space import BASELINE, Dimension
+from cordsim.gap.trials import Trial
+
+
+@dataclass(frozen=True)
+class Model:
+    """A model to fit: its name and the effects it adds to the baseline (none, one or two)."""
+
+    name: str
+    effects: tuple[str, ...]
+
+
+def model_for(name: str) -> Model:
+    """``none``, ``<effect>`` or ``<a>+<b>``."""
+    return Model(name, () if name == BASELINE else tuple(name.split("+")))
+
+
+@dataclass
+class Predictor:
+    """Curves of a model on each case's grid: emulators by (effect, case key)."""
+
+    model: Model
+    emulators: Mapping[tuple[str, str], Emulator]
+    dims: tuple[Dimension, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        keys: dict[str, Dimension] = {}
+        for (effect, _), em in sorted(self.emulators.items()):
+            if effect in (BASELINE, *self.model.effects):
+                for d in em.dims:  # nuisances have the same bounds in every emulator
+                    keys.setdefault(d.key, d)
+        self.dims = tuple(sorted(keys.values(), key=lambda d: (_is_nuisance(d), d.key)))
+
+    def curve(self, case: str, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        base = self.emulators[(BASELINE, case)]
+        if not self.model.effects:
+            return base.x, base.predict(values)
+        if len(self.model.effects) == 1:
+            em = self.emulators[(self.model.effects[0], case)]
+            return em.x, em.predict(values)
+        y0 = base.predict(values)
+        y = y0 + sum(self.emulators[(e, case)].predict(values) - y0 for e in self.model.effects)
+        return base.x, y
+
+
+def _is_nuisance(d: Dimension) -> bool:
+    return "." not in d.key
+
+
+@dataclass
+class FitResult:
+    """A fitted model: parameter values, timing offsets, residuals and scores."""
+
+    model: str
+    values: dict[str, float]
+    unit: dict[str, float]
+    taus: dict[str, float]
+    residuals: dict[str, np.ndarray]
+    loglik: float
+    k: int
+    n_eff: float
+    bic: float
+    sigma: dict[str, float]
+    identifiability: stats.Identifiability | None = None
+    cost: float = np.nan
+
+
+def shift_curve(trial: Trial, x: np.ndarray, y: np.ndarray, tau: float) -> np.ndarray:
+    """A model trajectory (``y`` on ``x``) at the trial's times with its offset ``tau``: zero
+    before contact."""
+    return np.interp(trial.x - tau, x, y, left=0.0)
+
+
+def _mask(trial: Trial, x_grid: np.ndarray) -> np.ndarray:
+    return trial.x <= x_grid[-1]
+
+
+def residuals(pred: Predictor, trials: Sequence[Trial], values: Mapping[str, float],
+              taus: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """Data minus model per trial (samples inside the model's grid)."""
+    out, cache = {}, {}
+    for tr in trials:
+        key = tr.case.key
+        if key not in cache:
+            cache[key] = pred.curve(key, values)
+        x, y = cache[key]
+        m = _mask(tr, x)
+        if tr.case.channel == "impact":
+            model = shift_curve(tr, x, y, taus.get(tr.name, 0.0))
+        else:
+            model = np.interp(tr.x, x, y)
+        out[tr.name] = (tr.y - model)[m]
+    return out
+
+
+def score(res: Mapping[str, np.ndarray], trials: Sequence[Trial], k: int
+          ) -> tuple[float, float, float, dict[str, float]]:
+    """(log-likelihood, n_eff, BIC, sigma per channel): AR(1) per trial, one sd per channel."""
+    ll, n_eff, sigma = 0.0, 0.0, {}
+    for channel in sorted({t.case.channel for t in trials}):
+        series = [res[t.name] for t in trials if t.case.channel == channel]
+        fit = stats.profile_loglik(series)
+        ll += fit.loglik
+        n_eff += fit.n_eff
+        sigma[channel] = fit.sigma
+    # a few strongly correlated samples can hold fewer than 2 independent ones (a short smoke
+    # trial: 20 samples, phi ~ 0.9): the penalty then uses 2, the reported n_eff stays the estimate
+    return ll, n_eff, stats.bic(ll, k, max(n_eff, 2.0)), sigma
+
+
+def fit_model(pred: Predictor, trials: Sequence[Trial], tau_max: float, n_starts: int = 4,
+              seed: int = 0, fix: Mapping[str, float] | None = None,
+              max_rel_se: float = 0.25) -> FitResult:
+    """Fit ``pred``'s parameters (all of its dimensions, less those in ``fix``, which are held at
+    the given values) and one timing offset per impact trial to ``trials``."""
+    fix = dict(fix or {})
+    free = [d for d in pred.dims if d.key not in fix]
+    impact = [t for t in trials if t.case.channel == "impact"]
+    n_free = len(free)
+    peak = {c: max(float(np.max(np.abs(t.y))) for t in trials if t.case.channel == c)
+            for c in {t.case.channel for t in trials}}
+
+    def unpack(z):
+        values = dict(fix)
+        values.update({d.key: d.from_unit(float(u)) for d, u in zip(free, z[:n_free])})
+        taus = {t.name: float(tau_max * s) for t, s in zip(impact, z[n_free:])}
+        return values, taus
+
+    def fun(z, scale):
+        values, taus = unpack(z)
+        res = residuals(pred, trials, values, taus)
+        return np.concatenate([res[t.name] / scale[t.case.channel] for t in trials])
+
+    lo = np.concatenate([np.zeros(n_free), -np.ones(len(impact))])
+    hi = np.concatenate([np.ones(n_free), np.ones(len(impact))])
+    starts = [np.full(n_free, 0.5)]
+    if n_free and n_starts > 1:
+        starts += list(qmc.LatinHypercube(d=n_free, seed=seed).random(n_starts - 1))
+    scale = {c: 0.01 * p for c, p in peak.items()}
+    best = None
+    for s0 in starts:
+        z0 = np.concatenate([s0, np.zeros(len(impact))])
+        sol = least_squares(fun, z0, bounds=(lo, hi), args=(scale,), method="trf",
+                            x_scale=1.0, diff_step=1e-4, max_nfev=200)
+        if best is None or sol.cost < best.cost:
+            best = sol
+    # second pass: each channel weighted by its own misfit
+    values, taus = unpack(best.x)
+    res = residuals(pred, trials, values, taus)
+    scale = {c: max(float(np.sqrt(np.mean(np.concatenate(
+        [res[t.name] for t in trials if t.case.channel == c]) ** 2))), 1e-6 * peak[c])
+        for c in peak}
+    best = least_squares(fun, best.x, bounds=(lo, hi), args=(scale,), method="trf",
+                         diff_step=1e-4, max_nfev=200)
+    values, taus = unpack(best.x)
+    res = residuals(pred, trials, values, taus)
+    k = best.x.size
+    ll, n_eff, bic, sigma = score(res, trials, k)
+    phis = {t.name: stats.ar1_coefficient(res[t.name]) for t in trials}
+
+    def whitened(z):
+        v, ta = unpack(z)
+        r = residuals(pred, trials, v, ta)
+        return np.concatenate([stats.whiten(r[t.name], phis[t.name]) / sigma[t.case.channel]
+                               for t in trials])
+
+    names = [d.key for d in free] + [f"tau[{t.name}]" for t in impact]
+    ident = stats.identifiability(whitened, best.x, names,
+                                  np.concatenate([np.ones(n_free), 2.0 * np.ones(len(impact))]),
+                                  max_rel_se=max_rel_se) if k else None
+    return FitResult(pred.model.name, values, {d.key: float(u) for d, u in
+                                               zip(free, best.x[:n_free])}, taus, res, ll, k,
+                     n_eff, bic, sigma, ident, float(best.cost))
+
+
+def refit_offsets(pred: Predictor, trials: Sequence[Trial], values: Mapping[str, float],
+                  tau_max: float) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+    """Held-out trials at fixed model parameters: only each impact trial's timing offset is
+    fitted (it is a property of the trial's zero-time, not of the model)."""
+    taus = {}
+    for tr in trials:
+        if tr.case.channel != "impact":
+            continue
+        x, y = pred.curve(tr.case.key, values)
+        m = _mask(tr, x)
+
+        def fun(s, tr=tr, x=x, y=y, m=m):
+            return (tr.y - shift_curve(tr, x, y, tau_max * s[0]))[m]
+
+        taus[tr.name] = float(tau_max * least_squares(fun, [0.0], bounds=([-1.0], [1.0])).x[0])
+    return taus, residuals(pred, trials, values, taus)

@@ -1,0 +1,127 @@
+"""The gap study from the configuration: what the workflow scripts and the command line call.
+
+The command line reads the configuration (``config/config.yaml`` with any overlay) with
+:func:`load_config` and turns its ``gap:`` section into settings with the same functions the
+workflow's Snakefile uses, so the two cannot disagree on what a setting means.
+
+* :func:`diagnose_dir`: trials of an experiment directory -> report files;
+* :func:`load_library`: the library runs of a folder (``results/gap/library``);
+* :func:`virtual_experiment`: a virtual data set with a hidden effect, on the virtual meshes;
+* :func:`mesh_by_name`: a mesh of ``meshes.builds`` from ``results/meshes`` (or built, if the
+  workflow has not built it yet).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import xarray as xr
+import yaml
+
+from cordsim.gap import report as gap_report
+from cordsim.gap import space
+from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
+from cordsim.gap.library import cases
+from cordsim.gap.trials import read_experiment
+from cordsim.gap.virtual_experiment import VirtualSettings, generate
+from cordsim.io import read_netcdf
+from cordsim.mesh import Mesh, build, load
+from cordsim.mesh.spec import catalogue, spec_from_config
+
+REPO = Path(__file__).resolve().parents[3]
+
+
+def merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
+    """Snakemake's ``--configfile`` rule: mappings merge key by key, anything else replaces."""
+    out = copy.deepcopy(dict(base))
+    for k, v in overlay.items():
+        out[k] = merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) \
+            else copy.deepcopy(v)
+    return out
+
+
+def load_config(paths: Sequence[str | Path]) -> dict[str, Any]:
+    """The configuration: ``config/config.yaml`` (when ``paths`` is empty) or the files merged
+    in order."""
+    paths = list(paths) or [REPO / "config" / "config.yaml"]
+    cfg: dict[str, Any] = {}
+    for p in paths:
+        with open(p) as fh:
+            cfg = merge(cfg, yaml.safe_load(fh) or {})
+    if "gap" not in cfg:
+        raise ValueError(f"configuration {[str(p) for p in paths]} has no gap: section")
+    return cfg
+
+
+def nuisance(cfg: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
+    return space.nuisance_bounds(cfg["gap"]["nuisance"])
+
+
+def library_settings(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """``gap.library`` with the indentation rates' mass-scaling targets."""
+    return dict(cfg["gap"]["library"])
+
+
+def mesh_by_name(cfg: Mapping[str, Any], name: str, mesh_dir: str | Path | None = None) -> Mesh:
+    """Mesh ``name`` (one of ``meshes.builds``): the workflow's ``.npz`` if present, else built."""
+    meshes = catalogue(cfg["meshes"])
+    if name not in meshes:
+        raise ValueError(f"mesh {name!r} is not in meshes.builds; allowed: {sorted(meshes)}")
+    path = Path(mesh_dir or REPO / "results" / "meshes") / f"{name}.npz"
+    if path.exists():
+        return load(path)
+    entry = dict(meshes[name])
+    return build(spec_from_config(entry.pop("case"), entry))
+
+
+def read_library(paths: Sequence[str | Path]) -> dict[str, xr.Dataset]:
+    """Library runs by run name (the file stem) from their files."""
+    return {Path(p).stem: read_netcdf(p) for p in paths}
+
+
+def load_library(library_dir: str | Path) -> dict[str, xr.Dataset]:
+    """Every library run in ``library_dir`` by run name."""
+    files = sorted(Path(library_dir).glob("*.nc"))
+    if not files:
+        raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); run "
+                         "`snakemake gap_emulator_check` (builds every library run) first")
+    return read_library(files)
+
+
+def diagnosis_settings(cfg: Mapping[str, Any]) -> DiagnosisSettings:
+    return DiagnosisSettings.from_config(cfg["gap"]["diagnosis"], cfg["gap"]["candidates"])
+
+
+def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
+                 library: Mapping[str, xr.Dataset], settings: DiagnosisSettings,
+                 nuisance_bounds: Mapping[str, tuple[float, float]], smoothing: float
+                 ) -> dict[str, Any]:
+    """Diagnose the trials of ``experiment_dir`` (only its impact/ and indentation/ CSVs are
+    read) and write the report files to ``out_dir``."""
+    trials = read_experiment(experiment_dir)
+    ems, checks = emulators_from_library(library, nuisance_bounds, smoothing)
+    rep = diagnose(trials, ems, settings)
+    rep["emulator_validation"] = checks
+    gap_report.write(rep, out_dir)
+    return rep
+
+
+def virtual_experiment(out: str | Path, effects: Mapping[str, Mapping[str, float] | None],
+                       seed: int, cfg: Mapping[str, Any],
+                       mesh_dir: str | Path | None = None) -> dict[str, Any]:
+    """A virtual data set for ``effects`` (``{}``: none) on the configured virtual meshes."""
+    gap = cfg["gap"]
+    for name in effects:
+        space.effect_by_name(name)
+    virt = gap["virtual"]
+    case_list = cases(gap["cases"])
+    meshes = {"impact": mesh_by_name(cfg, virt["impact_mesh"], mesh_dir)}
+    if any(c.channel == "indentation" for c in case_list):
+        meshes["indentation"] = mesh_by_name(cfg, virt["indentation_mesh"], mesh_dir)
+    mats = {"cord": cfg["materials"]["cord"], "pia": cfg["materials"]["pia"]}
+    return generate(out, effects, seed, case_list, meshes, mats, cfg["impact"],
+                    cfg["indentation"], library_settings(cfg), nuisance(cfg),
+                    VirtualSettings.from_config(virt))

@@ -1,0 +1,106 @@
+"""Experimental trials for the diagnosis, in the ``data/experimental/`` schema, and their phases.
+
+An experiment directory holds ``impact/*.csv`` (one pellet trial per file: ``pellet, trial,
+time_ms, displacement_mm[, source]``) and ``indentation/*.csv`` (one rate per file:
+``compression_rate_per_s, transverse_compression, force_N[, force_sd_N, source]``), each read and
+validated by :func:`cordsim.experimental.read_curve` (the repository's schema; errors name file,
+column, row and value). Nothing else in the directory is read. :func:`phase_masks` splits a trial
+into the phases the gap is reported by: the impact's loading / rebound / unloading (the paper's
+method, :func:`cordsim.analysis.split_phases`, on the trial itself) and the indentation below /
+above a compression.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cordsim.analysis import split_phases
+from cordsim.experimental import read_curve
+from cordsim.gap.library import Case
+from cordsim.io import write_csv
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One curve: its case, trial id, abscissa (s or compression), ordinate (m or N), source."""
+
+    case: Case
+    trial: str
+    x: np.ndarray
+    y: np.ndarray
+    source: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.case.key}#{self.trial}"
+
+
+def read_experiment(root: str | Path) -> list[Trial]:
+    """Every trial in ``root/impact`` and ``root/indentation`` (sorted by file name); a
+    directory without either raises, naming it."""
+    root = Path(root)
+    out = []
+    for path in sorted((root / "impact").glob("*.csv")):
+        df = read_curve(path, "impact")
+        out.append(Trial(Case("impact", str(df.pellet.iloc[0])), str(int(df.trial.iloc[0])),
+                         df.time.to_numpy(float), df.displacement.to_numpy(float),
+                         str(df.source.iloc[0])))
+    for path in sorted((root / "indentation").glob("*.csv")):
+        df = read_curve(path, "indentation")
+        out.append(Trial(Case("indentation", f"{float(df.compression_rate.iloc[0]):g}"),
+                         path.stem, df.transverse_compression.to_numpy(float),
+                         df.force.to_numpy(float), str(df.source.iloc[0])))
+    if not out:
+        raise ValueError(f"experiment directory {str(root)!r}: no impact/*.csv or "
+                         "indentation/*.csv files (data/experimental/README.md: the schema)")
+    return out
+
+
+def write_impact_trial(path: str | Path, pellet: str, trial: int, t: np.ndarray,
+                       d: np.ndarray, source: str = "virtual") -> None:
+    """One impact trial file (times s, displacements m, written in ms and mm)."""
+    write_csv(pd.DataFrame({"pellet": pellet, "trial": int(trial), "time_ms": 1e3 * t,
+                            "displacement_mm": 1e3 * d, "source": source}), path)
+
+
+def write_indentation_curve(path: str | Path, rate: float, c: np.ndarray, f: np.ndarray,
+                            sd: np.ndarray | None = None, source: str = "virtual") -> None:
+    """One indentation file (mean force over specimens, N; its sd when several)."""
+    df = pd.DataFrame({"compression_rate_per_s": rate, "transverse_compression": c,
+                       "force_N": f})
+    if sd is not None:
+        df["force_sd_N"] = sd
+    df["source"] = source
+    write_csv(df, path)
+
+
+def phase_masks(trial: Trial, split_compression: float) -> dict[str, np.ndarray]:
+    """Phase name -> boolean mask of the trial's samples. Impact: loading / rebound /
+    unloading from the trial's own phase split (one phase ``all`` when the trial is too short
+    to split, logged); indentation: ``below_<c>`` / ``above_<c>``."""
+    if trial.case.channel == "indentation":
+        lo = trial.x < split_compression
+        return {f"below_{split_compression:g}": lo, f"above_{split_compression:g}": ~lo}
+    try:
+        ph = split_phases(trial.x, trial.y)
+    except ValueError as err:
+        log.warning("%s: no phase split (%s); the gap is reported as one phase", trial.name, err)
+        return {"all": np.ones(trial.x.size, bool)}
+    return {"loading": trial.x < ph.t_load_end,
+            "rebound": (trial.x >= ph.t_load_end) & (trial.x < ph.t_rebound_end),
+            "unloading": trial.x >= ph.t_rebound_end}
+
+
+def by_case(trials: Sequence[Trial]) -> dict[str, list[Trial]]:
+    out: dict[str, list[Trial]] = {}
+    for tr in trials:
+        out.setdefault(tr.case.key, []).append(tr)
+    return out

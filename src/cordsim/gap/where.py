@@ -1,0 +1,117 @@
+"""Where the gap lies: the misfit of a fitted model split by channel, case and phase, with ratings.
+
+The discrepancy measure is the sum of squared residuals, each channel's residuals divided by that
+channel's peak |y| (so millimetres and newtons add up): a phase's share is its part of the total,
+so the shares of all phases of all channels sum to 1. For each case the report adds the ratings
+the field uses (CORA with size and shape weighted equally, ISO/TS 18571, both averaged over the
+trials), the phase durations of experiment and model (impact: the paper's method) and the peak
+values.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from cordsim.analysis import cora, iso18571, split_phases
+from cordsim.gap.fit import FitResult, Predictor, shift_curve
+from cordsim.gap.trials import Trial, by_case, phase_masks
+
+log = logging.getLogger(__name__)
+
+
+def model_at(pred: Predictor, fit: FitResult, trial: Trial) -> np.ndarray:
+    """The fitted model's curve at the trial's abscissae (its timing offset applied)."""
+    x, y = pred.curve(trial.case.key, fit.values)
+    if trial.case.channel == "impact":
+        return shift_curve(trial, x, y, fit.taus.get(trial.name, 0.0))
+    return np.interp(trial.x, x, y)
+
+
+def until_return(t: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The trajectory up to the first sample at or below zero after its peak (inclusive)."""
+    peak = int(np.argmax(d))
+    back = np.flatnonzero(d[peak:] <= 0.0)
+    k = peak + int(back[0]) + 1 if back.size else d.size
+    return t[:k], d[:k]
+
+
+def _durations(t: np.ndarray, d: np.ndarray) -> dict[str, float] | None:
+    try:
+        return split_phases(*until_return(t, d)).durations
+    except ValueError as err:
+        log.warning("no phase durations: %s", err)
+        return None
+
+
+def _uniform(x: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
+    xu = np.linspace(x[0], x[-1], x.size)
+    return (xu, *(np.interp(xu, x, y) for y in ys))
+
+
+def _ratings(trial: Trial, model: np.ndarray) -> dict[str, float]:
+    x, ref, cmp_ = _uniform(trial.x, trial.y, model)
+    out = {"cora": float(cora(x, ref, cmp_).paper_rating) if np.any(cmp_) else 0.0}
+    try:
+        dt = None if trial.case.channel == "indentation" else 1e-4
+        out["iso18571"] = float(iso18571(x, ref, cmp_, dt=dt).overall)
+    except ValueError as err:
+        log.warning("%s: no ISO 18571 rating (%s)", trial.name, err)
+        out["iso18571"] = float("nan")
+    return out
+
+
+def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> dict[str, Any]:
+    """Per case: mean CORA and ISO 18571 ratings, peak values and (impact) phase durations of
+    experiment and model, each the mean over the case's trials."""
+    out = {}
+    for case, group in sorted(by_case(trials).items()):
+        rows = []
+        for tr in group:
+            m = model_at(pred, fit, tr)
+            row = {**_ratings(tr, m), "peak_experiment": float(np.max(tr.y)),
+                   "peak_model": float(np.max(m))}
+            if tr.case.channel == "impact":
+                for who, d in (("experiment", tr.y), ("model", m)):
+                    dur = _durations(tr.x, d)
+                    for phase in ("loading", "rebound", "unloading"):
+                        row[f"{phase}_duration_{who}_s"] = (dur or {}).get(phase, float("nan"))
+            rows.append(row)
+        out[case] = {k: float(np.nanmean([r[k] for r in rows])) if any(
+            np.isfinite(r[k]) for r in rows) else None for k in rows[0]}
+        out[case]["n_trials"] = len(group)
+    return out
+
+
+def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
+              split_compression: float) -> dict[str, Any]:
+    """Share of the total (peak-normalised) squared misfit and relative RMS, per channel and
+    phase; ``total_rel_rms`` over everything."""
+    peak = {c: max(float(np.max(np.abs(t.y))) for t in trials if t.case.channel == c)
+            for c in {t.case.channel for t in trials}}
+    sse: dict[str, dict[str, float]] = {}
+    count: dict[str, dict[str, int]] = {}
+    for tr in trials:
+        r = res[tr.name] / peak[tr.case.channel]
+        for phase, mask in phase_masks(tr, split_compression).items():
+            sel = r[mask[: r.size]]
+            sse.setdefault(tr.case.channel, {}).setdefault(phase, 0.0)
+            count.setdefault(tr.case.channel, {}).setdefault(phase, 0)
+            sse[tr.case.channel][phase] += float(np.dot(sel, sel))
+            count[tr.case.channel][phase] += sel.size
+    total = sum(v for ch in sse.values() for v in ch.values())
+    n_total = sum(v for ch in count.values() for v in ch.values())
+    out: dict[str, Any] = {"total_rel_rms": float(np.sqrt(total / max(n_total, 1))),
+                           "channels": {}}
+    for ch in sorted(sse):
+        ch_sse, ch_n = sum(sse[ch].values()), sum(count[ch].values())
+        out["channels"][ch] = {
+            "share": ch_sse / total if total > 0 else 0.0,
+            "rel_rms": float(np.sqrt(ch_sse / max(ch_n, 1))),
+            "phases": {p: {"share": v / total if total > 0 else 0.0,
+                           "rel_rms": float(np.sqrt(v / max(count[ch][p], 1)))}
+                       for p, v in sse[ch].items()}}
+    return out

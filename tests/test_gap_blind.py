@@ -1,0 +1,60 @@
+"""Blind-suite scoring and the paper-gap assessment on cases with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from test_gap_diagnose import NOMINAL, library
+
+from cordsim.gap import blind, paper_gap
+
+
+def _report(cause, best, before=0.2, after=0.01):
+    gap = {"calibration": {"total_rel_rms": before}, "held_out": {"total_rel_rms": before}}
+    gap_after = {"calibration": {"total_rel_rms": after}, "held_out": {"total_rel_rms": after}}
+    return {"cause": cause, "best_candidate": best, "ranking": [
+        {"model": best, "delta_bic": -50.0, "parameters": {"cord_damage.softening": 0.35}}],
+        "shrinkage": {"before": gap, "after": gap_after}}
+
+
+def test_truth_classes():
+    assert blind.truth_class({}) == ("none", "none")
+    assert blind.truth_class({"cord_damage": {}}) == ("candidate", "cord_damage")
+    assert blind.truth_class({"cord_stiffness": {}}) == ("outside", "unexplained")
+    assert blind.truth_class({"rate_extension": {}, "cord_damage": {}}) == (
+        "combined", "cord_damage+rate_extension")
+
+
+def test_scoring_and_confusion():
+    truth = {"effects": {"cord_damage": {"softening": 0.4}}, "label": "cord_damage"}
+    rows = [blind.score_case("a", truth, _report("cord_damage", "cord_damage")),
+            blind.score_case("b", {"effects": {}, "label": "none"}, _report("none", "fluid_flow")),
+            blind.score_case("c", {"effects": {"cord_stiffness": {"mu_scale": 1.3}},
+                                   "label": "cord_stiffness"},
+                             _report("cord_damage", "cord_damage")),
+            blind.score_case("d", {"effects": {"cord_damage": {}, "rate_extension": {}},
+                                   "label": "cord_damage+rate_extension"},
+                             _report("cord_damage", "cord_damage"))]
+    df = blind.summary(rows)
+    assert list(df.outcome) == ["correct", "correct", "wrong", "partial"]
+    # fitted 0.35 against the true 0.4 on a 0-0.6 range: 0.05 / 0.6
+    assert df.param_error_rel_range_max[0] == pytest.approx(0.05 / 0.6)
+    conf = blind.confusion(df)
+    assert conf.loc["unexplained", "cord_damage"] == 1 and conf.loc["none", "none"] == 1
+    assert set(df.source) == {"virtual"}
+
+
+def test_paper_gap_consistency_on_the_analytic_library():
+    """Analytic model (tests/test_gap_diagnose.py): cord_damage stretches the unloading by up to
+    1 + 2 x 0.6 = 2.2 and leaves the peak alone -> can reach the reported 2.5 within 20%;
+    rate_extension only shortens the loading -> cannot (its unloading ratio stays near 1)."""
+    ems = library(["none", "cord_damage", "rate_extension"])
+    goal = paper_gap.targets()
+    assert goal["unloading_ratio"] == pytest.approx(2.5)
+    rows = {r["candidate"]: r for r in paper_gap.assess(ems, ["cord_damage", "rate_extension"],
+                                                        NOMINAL, goal, n_search=64)}
+    assert rows["cord_damage"]["consistent"]
+    assert rows["cord_damage"]["parameters"]["cord_damage.softening"] > 0.4
+    assert not rows["rate_extension"]["consistent"]
+    assert abs(rows["rate_extension"]["unloading_ratio"] - 1.0) < 0.2
+    assert np.isnan(rows["cord_damage"]["indentation_force_ratio_above_split"])

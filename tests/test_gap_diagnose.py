@@ -1,0 +1,142 @@
+"""The diagnosis end to end on an analytic 'library' (no solver): trajectories from a closed-form
+model whose effects change known features, so the right answer is known exactly.
+
+Forward model (impact channel, pellet displacement): a half sine of duration T and peak A, then
+the pellet leaves at the return speed. T and A come from the nuisances (cord_scale, velocity,
+friction) and the pellet; cord_damage.softening stretches the unloading half by (1 + 2 s);
+rate_extension.G shortens the loading by (1 - G). The other parameters of those effects do not
+move the curve (identifiability must say so). Emulators are fitted on a Latin hypercube of this
+model exactly as on simulation runs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cordsim.gap import emulator, space
+from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.library import Case
+from cordsim.gap.trials import Trial
+
+NUIS = {"friction": (0.05, 0.15), "velocity_m_s": (4.2, 4.8), "cord_scale": (0.95, 1.05)}
+GRID = np.arange(0.0, 9e-3 + 1e-9, 0.05e-3)
+PELLET_T = {"I": 4e-3, "II": 3.5e-3}
+
+
+def forward(case: str, values: dict) -> np.ndarray:
+    pellet = case.split("_")[1]
+    s = values.get("cord_damage.softening", 0.0)
+    g = values.get("rate_extension.G", 0.0)
+    t_load = 0.5 * PELLET_T[pellet] * values["cord_scale"] * (1 - g) * (1 + values["friction"])
+    t_unl = 0.5 * PELLET_T[pellet] * values["cord_scale"] * (1 + 2 * s)
+    amp = values["velocity_m_s"] * 2 * t_load / np.pi
+    t = GRID
+    y = np.where(t < t_load, amp * np.sin(0.5 * np.pi * t / t_load),
+                 amp * np.cos(0.5 * np.pi * np.minimum(t - t_load, t_unl) / t_unl))
+    after = t > t_load + t_unl
+    return np.where(after, -amp * 0.5 * np.pi / t_unl * (t - t_load - t_unl), y)
+
+
+def library(effects, n=40, seed=3):
+    ems = {}
+    for effect in effects:
+        for case in ("impact_I", "impact_II"):
+            dims = space.dimensions(effect, NUIS, "impact")
+            u = space.design(dims, n if effect != "none" else 20, seed)
+            points = [space.point(dims, row) for row in u]
+            Y = np.vstack([forward(case, p) for p in points])
+            ems[(effect, case)] = emulator.fit(dims, GRID, points, Y)
+    return ems
+
+
+@pytest.fixture(scope="module")
+def ems():
+    return library(["none", "cord_damage", "rate_extension"])
+
+
+def trials_from(values: dict, rng, n=2, noise=10e-6):
+    out = []
+    for case in ("impact_I", "impact_II"):
+        for k in range(n):
+            t = np.arange(0.0, 8e-3, 1 / 4500)
+            y = np.interp(t, GRID, forward(case, values)) + rng.normal(0, noise, t.size)
+            stop = int(np.argmax(y)) + int(np.flatnonzero(y[np.argmax(y):] <= 0)[0]) + 1
+            out.append(Trial(Case.from_key(case), str(k + 1), t[:stop], y[:stop], "virtual"))
+    return out
+
+
+def settings():
+    return DiagnosisSettings(calibration=("impact_I",), candidates=("cord_damage",
+                             "rate_extension"), pairs=False, n_starts=2, gap_threshold=0.02)
+
+
+NOMINAL = {"friction": 0.1, "velocity_m_s": 4.5, "cord_scale": 1.0}
+
+
+def test_emulator_reproduces_the_analytic_model_off_design():
+    """Thin-plate emulator of the 4-D damage space (40 runs) within 2% of the peak at 5 fresh
+    points (measured ~0.5%; the kink at the phase change is what limits it)."""
+    ems = library(["cord_damage"])
+    dims = ems[("cord_damage", "impact_I")].dims
+    pts = [space.point(dims, u) for u in space.design(dims, 5, 99)]
+    val = emulator.validate(ems[("cord_damage", "impact_I")], pts,
+                            np.vstack([forward("impact_I", p) for p in pts]))
+    assert val.rms_rel < 0.02
+
+
+def test_diagnosis_finds_the_true_effect_and_its_value(ems):
+    """Data from cord_damage (softening 0.4): the winner is cord_damage, the fitted softening
+    within 0.05 of 0.4 (12% of its 0-0.6 range; the emulator's error sets it), the two
+    parameters that do not move the curve flagged not identifiable, and the held-out pellet's
+    gap shrinks by more than half."""
+    rng = np.random.default_rng(0)
+    truth = {**NOMINAL, "cord_damage.softening": 0.4}
+    rep = diagnose(trials_from(truth, rng), ems, settings())
+    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    top = rep["ranking"][0]
+    assert top["model"] == "cord_damage"
+    assert top["parameters"]["cord_damage.softening"] == pytest.approx(0.4, abs=0.05)
+    ident = top["identifiability"]
+    assert ident["cord_damage.softening"]["identifiable"]
+    assert not ident["cord_damage.energy_scale_Pa"]["identifiable"]
+    assert not ident["cord_damage.beta"]["identifiable"]
+    s = rep["shrinkage"]
+    assert (s["after"]["held_out"]["total_rel_rms"]
+            < 0.5 * s["before"]["held_out"]["total_rel_rms"])
+    # where: the gap is in the unloading, not the loading
+    phases = rep["where"]["channels"]["impact"]["phases"]
+    assert phases["unloading"]["share"] > phases["loading"]["share"]
+
+
+def test_no_gap_gives_none(ems):
+    """Baseline data (nominal nuisances): cause none."""
+    rep = diagnose(trials_from(NOMINAL, np.random.default_rng(1)), ems, settings())
+    assert rep["cause"] == "none", rep["cause_reason"]
+
+
+def test_an_effect_outside_the_list_is_unexplained(ems):
+    """Data whose peak is 30% higher at the same timing (no candidate changes the amplitude
+    alone; velocity is bounded to +-7%): unexplained."""
+    rng = np.random.default_rng(2)
+    trials = [Trial(t.case, t.trial, t.x, 1.3 * t.y, t.source)
+              for t in trials_from(NOMINAL, rng)]
+    rep = diagnose(trials, ems, settings())
+    assert rep["cause"] == "unexplained", rep["cause_reason"]
+
+
+def test_bad_settings_name_the_key():
+    with pytest.raises(ValueError, match="gap_threshold"):
+        DiagnosisSettings(calibration=("impact_I",), candidates=(), gap_threshold=2.0)
+    with pytest.raises(ValueError, match="effect 'magic'"):
+        DiagnosisSettings(calibration=("impact_I",), candidates=("magic",))
+
+
+def test_thin_library_falls_back_to_an_interpolating_linear_basis():
+    """Fewer runs than d + 2 (4 runs, 6 dimensions): a linear RBF with a constant tail, still
+    exact on its runs (1e-12 of the peak; the solve is well conditioned at 4 points)."""
+    dims = space.dimensions("cord_damage", NUIS, "impact")
+    points = [space.point(dims, u) for u in space.design(dims, 4, 1)]
+    Y = np.vstack([forward("impact_I", p) for p in points])
+    em = emulator.fit(dims, GRID, points, Y)
+    assert em.kind == "linear"
+    np.testing.assert_allclose(em.predict(points[2]), Y[2], atol=1e-12 * np.abs(Y).max())
