@@ -116,6 +116,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   energy_tolerance: 0.05       # solver stops if |balance error| > 5% of the largest energy
   formulation: full            # paper: fully integrated hexahedra
   rate_threshold_per_s: 77.22  # paper: highest calibrated strain rate (Fig. 12)
+  strain_rate_interval_us: 100.0  # sampling of the Fig. 12 'maximum mean strain rate'
+                               # (cordsim.solver.strain_rate; assumptions.csv)
 
 # Figures 1-2 take their meshes and rigid bodies from the indentation and impact sections.
 figures:

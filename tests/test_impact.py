@@ -17,7 +17,7 @@ from cordsim.mesh import MeshSpec
 from cordsim.mesh import build as build_mesh
 from cordsim.scenarios import impact, metrics
 from cordsim.solver.boxmesh import box_mesh
-from cordsim.solver.dynamics import run_dynamic
+from cordsim.solver.dynamics import interval_mean_force, run_dynamic
 from cordsim.solver.model import RunSettings
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0}
@@ -185,6 +185,13 @@ def test_pellet_impulse_equals_contact_impulse(mesh, materials):
     assert len(dt) == ds.attrs["cycles"]  # one row per cycle
     assert dp == pytest.approx(float(kick @ force), rel=1e-9)
     assert dp > 0.2 * body.mass * pellet.velocity  # a real exchange: > 20% of the momentum
+    # the recorded impulse is that same sum (round-off), and with a row every cycle the mean
+    # force between rows is each cycle's force
+    impulse = ds.contact_impulse.values[:, 0, 1]
+    assert impulse[-1] == pytest.approx(float(kick @ ds.contact_force.values[:, 0, 1]),
+                                        rel=1e-12)
+    np.testing.assert_allclose(interval_mean_force(ds)[:, 0, 1], ds.contact_force.values[:, 0, 1],
+                               rtol=1e-9, atol=1e-12 * np.abs(force).max())
     traj = impact.trajectory(ds, 4500.0)
     assert traj["pellet_displacement"].values[np.argmax(traj["time_from_contact"].values >= 0)] \
         == 0.0
@@ -216,3 +223,28 @@ def test_quarter_model_matches_full_model(materials):
     depth = traj["quarter"][0] - traj["quarter"][:n].min()
     assert depth > 3e-3  # deep into the cord
     assert np.abs(traj["quarter"][:n] - traj["full"][:n]).max() < 0.02 * depth
+
+
+def test_run_impact_reports_the_sampled_rate_and_its_cost(mesh, materials):
+    """A 1 ms pellet III run through :func:`impact.run_impact`: the Fig. 12 fraction comes from
+    the sampled (maximum mean) rate at the configured 0.1 ms interval, which cannot exceed the
+    per-cycle instantaneous rate's (each interval's mean is bounded by the peak of the centre
+    rate up to the O(dt) difference of the two strain measures; so the sampled fraction is at most
+    the instantaneous one), and the run's cost is in the attributes: cycles of the dynamic stage
+    only (the relaxation's are counted apart), wall time and ns per element-cycle consistent."""
+    settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=1e-3,
+                                     strain_rate_interval=100e-6)
+    ds = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), settings)
+    rate = ds.max_sampled_strain_rate
+    assert rate.attrs["sampling_interval_s"] == 100e-6 and rate.attrs["samples"] == 10
+    cord = ds.element_part.values == 0
+    sampled = ds.attrs["cord_fraction_above_rate_threshold"]
+    instantaneous = ds.attrs["cord_fraction_above_rate_threshold_instantaneous"]
+    assert 0.0 < sampled <= instantaneous
+    assert rate.values[cord].max() > 77.22  # the pellet does load part of the cord fast
+    assert sampled == pytest.approx(float(ds.element_volume.values[cord & (rate.values >= 77.22)]
+                                          .sum() / ds.element_volume.values[cord].sum()))
+    a = ds.attrs
+    assert a["dynamic_cycles"] == a["cycles"] > 0 and a["relax_cycles"] > 0
+    assert a["ns_per_element_cycle"] == pytest.approx(
+        1e9 * a["wall_time_s"] / (a["dynamic_cycles"] * a["n_elements"]))

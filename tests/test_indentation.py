@@ -16,10 +16,11 @@ from cordsim.config import ConfigError, validate_config
 from cordsim.mesh import MeshSpec, build
 from cordsim.plots.indentation import NO_DATA_NOTE, fig6
 from cordsim.scenarios.common import y_extent
-from cordsim.scenarios.indentation import (IndentationSetup, apply_preload, build_model,
-                                           convergence_table, excess_variation, force_at,
-                                           indent, inertia_summary, mass_scaling_check, plan,
-                                           reproduction_rows, within_sd_limit)
+from cordsim.scenarios.indentation import (FORCE_WINDOW, IndentationSetup, apply_preload,
+                                           build_model, convergence_table, excess_variation,
+                                           force_at, indent, inertia_summary,
+                                           mass_scaling_check, plan, reproduction_rows,
+                                           within_sd_limit)
 
 ROOT = Path(__file__).resolve().parents[1]
 MATERIALS = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["materials"]
@@ -43,24 +44,30 @@ def indented():
 
 
 def test_preload_phase_ends_at_the_preload_force(indented):
-    """The trigger fires on the first cycle whose full-specimen force reaches 0.05 N, so the
-    overshoot is one cycle's change of the contact force: on this coarse mesh a few nodes carry
-    the load and the force chatters by a few % per cycle, hence 5%. At that instant the highest
-    pia node under the face sits on it and the lowest on the support, each within 20 um (penalty
-    penetration g = f dt^2 / (0.1 m): ~5 um here), so the depth after preload that compression is
-    measured from is the deformed specimen's depth to 40 um of 4-5 mm (1%)."""
+    """The trigger fires on the first cycle whose full-specimen force, averaged over the last 2%
+    of travel, reaches 0.05 N, so the overshoot is one cycle's change of that mean (5%: bounds
+    it loosely). At the trigger the highest pia node under the face sits on it and the lowest on
+    the support, each within 20 um (penalty penetration g = f dt^2 / (0.1 m): ~5 um here), so the
+    depth after preload that compression is measured from is the deformed specimen's depth to
+    40 um of 4-5 mm (1%), once the half window of travel between preload and trigger is added."""
     mesh, model, pre, x_pre, ds = indented
     assert SETUP.preload <= pre.force <= 1.05 * SETUP.preload
     outer = mesh.node_sets["outer"]
-    y_face = y_extent(mesh)[1] - model.travel(pre.time)
+    y_face = y_extent(mesh)[1] - model.travel(pre.trigger_time)  # x_pre is the state then
     xo = x_pre[outer]
     under_face = np.hypot(xo[:, 0], xo[:, 2]) < math.sqrt(SETUP.face_area / math.pi) - SETUP.fillet
     top, bottom = xo[under_face, 1].max(), xo[:, 1].min()
     assert top == pytest.approx(y_face, abs=20e-6)
     assert bottom == pytest.approx(y_extent(mesh)[0], abs=20e-6)
-    assert top - bottom == pytest.approx(pre.depth, rel=0.01)
-    # the indentation histories start there: compression 0 within one output step
-    assert 0.0 <= ds["compression"].values[0] <= SETUP.output_step
+    # the preload is dated at the centre of its averaging window, half a window of travel
+    # before that state
+    travel = model.travel(pre.trigger_time) - model.travel(pre.time)
+    assert travel == pytest.approx(0.5 * FORCE_WINDOW * model.depth0, rel=0.05)
+    assert top - bottom == pytest.approx(pre.depth - travel, rel=0.01)
+    # the indentation histories start there: half a window, then one output step (the first
+    # row, a single cycle's force, is dropped), up to 1.5 steps (the row is a step's middle)
+    c0 = travel / pre.depth + SETUP.output_step
+    assert c0 - 0.5 * SETUP.output_step <= ds["compression"].values[0] <= c0 + SETUP.output_step
 
 
 def test_support_reaction_balances_indenter_force(indented):
@@ -200,3 +207,29 @@ def test_fig6_says_when_no_experimental_curves_are_bundled():
     ax = fig.axes[0]
     assert NO_DATA_NOTE in ax.get_title()
     assert len(ax.lines) == 4 + 1  # four model curves and the 60% mark
+
+
+@pytest.mark.slow
+def test_mass_scaling_check_passes_on_a_coarse_model():
+    """Issue 5's criterion on the 66-element model at 5 /s, preload 0.2 N: mass scaled to 10 us
+    (the pia ~90x its mass: it alone sets the step) against 5 us, force at 10, 20 and 30%
+    compression within 1% and kinetic / internal energy below 1%. Measured 0.4-0.6% (forces at
+    equal travel agree to 0.1-0.5% for 10, 5, 2.5 us and no scaling, with or without mass
+    scaling the per-cycle force chatters by 7-8%: the mean-force readings and the averaged
+    preload trigger are what make the check pass; one instantaneous sample per output step and
+    an instantaneous trigger gave 3.5-7%; kinetic / internal 0.2%)."""
+    mesh = build(MeshSpec("indentation", 4.5e-3, 3.15e-3, 0.13e-3, 10e-3, 1.5e-3, "quarter"))
+    materials = {p: MATERIALS[p] for p in ("cord", "pia")}
+    runs = []
+    for target in (10e-6, 5e-6):
+        setup = IndentationSetup(rate=5.0, final_compression=0.32, preload=0.2, target_dt=target)
+        model = build_model(mesh, materials, setup)
+        ds = indent(model, apply_preload(model, setup), setup, progress=False)
+        ds.attrs.update(target_dt_s=target, added_mass_full_kg=model.factor *
+                        model.engine.added_mass)
+        runs.append(ds)
+    for checkpoint in (0.1, 0.2, 0.3):
+        check = mass_scaling_check(runs[0], runs[1], checkpoint)
+        print(checkpoint, check)
+        assert abs(check["force_rel_diff"]) < 0.01
+        assert check["max_kinetic_internal_ratio_scaled"] < 0.01

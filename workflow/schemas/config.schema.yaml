@@ -212,7 +212,7 @@ properties:
                prestretch, friction, support_friction, penalty_scale, gap_mm, gravity_m_s2,
                end_time_ms, output_interval_us, field_interval_us, sample_rate_Hz,
                relax_tolerance, relax_max_cycles, energy_tolerance, formulation,
-               rate_threshold_per_s]
+               rate_threshold_per_s, strain_rate_interval_us]
     properties:
       mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
       readings:
@@ -249,6 +249,7 @@ properties:
       energy_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
       formulation: {enum: [full, reduced]}
       rate_threshold_per_s: {type: number, exclusiveMinimum: 0}
+      strain_rate_interval_us: {type: number, exclusiveMinimum: 0, maximum: 500000}
   figures:
     type: object
     additionalProperties: false

@@ -15,6 +15,8 @@ import xarray as xr
 from numba import literal_unroll, njit
 from numba.extending import overload
 
+from cordsim.materials.dispatch import point_update, register
+
 _MAX_ITER = 60
 
 
@@ -33,7 +35,8 @@ def uniaxial_response(material, strain_rate_per_s: float, final_strain: float,
     time = np.linspace(0.0, duration, int(n_steps) + 1)
     strain = final_strain * time / duration
     stretch = 1.0 + strain
-    lateral, true_stress = _uniaxial_loop(material.kernel, material.params, material.new_state(2),
+    register(material.params, material.kernel)  # the loop dispatches on the parameter type
+    lateral, true_stress = _uniaxial_loop(material.params, material.new_state(2),
                                           stretch, duration / n_steps)
     nominal = true_stress * lateral**2  # force / undeformed area: current area is lt^2 A0
 
@@ -79,24 +82,18 @@ def _copy_row_impl(state, src, dst):
     return impl
 
 
-# Functions that take the kernel as an argument are compiled without the disk cache: Numba keys
-# their cache entries by the dispatcher's identity in the process, so an entry is never found
-# again (measured: one new entry per process, no hit) and the cache only grows. They compile
-# once per process (2-8 s on the shared 2-core machine, most of it inlining the kernel).
-
-
-@njit
-def _lateral_stress(kernel, p, state, F, lateral, dt, sigma):
+@njit(cache=True)
+def _lateral_stress(p, state, F, lateral, dt, sigma):
     """Lateral Cauchy stress at trial ``lateral`` from the committed state (row 0 -> row 1)."""
     _copy_row(state, 0, 1)
     F[1, 1] = lateral
     F[2, 2] = lateral
-    kernel(p, state, 1, F, dt, sigma)
+    point_update(p, state, 1, F, dt, sigma)
     return sigma[1]
 
 
-@njit
-def _uniaxial_loop(kernel, p, state, stretch, dt):
+@njit(cache=True)
+def _uniaxial_loop(p, state, stretch, dt):
     """Lateral stretch and axial Cauchy stress at every step; state row 0 is committed, row 1 the
     trial. Secant iteration from the incompressible predictor until the step in lt is at round-off."""
     n = stretch.shape[0]
@@ -108,13 +105,13 @@ def _uniaxial_loop(kernel, p, state, stretch, dt):
         F[0, 0] = stretch[k]
         x0 = lateral[k - 1] * np.sqrt(stretch[k - 1] / stretch[k])
         x1 = x0 * (1.0 + 1e-7)
-        f0 = _lateral_stress(kernel, p, state, F, x0, dt, sigma)
-        f1 = _lateral_stress(kernel, p, state, F, x1, dt, sigma)
+        f0 = _lateral_stress(p, state, F, x0, dt, sigma)
+        f1 = _lateral_stress(p, state, F, x1, dt, sigma)
         for it in range(_MAX_ITER):
             if f1 == f0 or abs(x1 - x0) <= 1e-13 * x1:
                 break
             x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
-            f1 = _lateral_stress(kernel, p, state, F, x1, dt, sigma)
+            f1 = _lateral_stress(p, state, F, x1, dt, sigma)
         else:
             raise RuntimeError("uniaxial_response: lateral stretch did not converge")
         _copy_row(state, 1, 0)

@@ -4,7 +4,8 @@
   unloading phases the paper's method finds (:func:`cordsim.scenarios.impact.phases`);
 * Fig. 8: maximum deformation per pellet, with the paper's reported model-experiment difference;
 * Fig. 9: the unloading phase, aligned at its start, with its duration;
-* Fig. 12: cord volume fraction by maximum effective strain rate (77.22 /s: the calibration limit);
+* Fig. 12: cord volume fraction by maximum mean strain rate (the effective rate of the element
+  strain increment over a sampling interval, maximised over time; 77.22 /s: the calibration limit);
 * Fig. 13: pia volume fraction by maximum principal strain in the impact zone, with the failure
   strains the paper cites (20%; 28-48%).
 
@@ -140,10 +141,13 @@ def fig12(runs: Mapping[str, xr.Dataset], paper_fraction: Mapping[str, float],
         ax.plot([threshold], [100 * paper_fraction[name]], "s", color=color, mfc="none",
                 label=f"Pellet {name}: paper {100 * paper_fraction[name]:.1f}%")
     ax.axvline(threshold, color="0.5", ls="--", lw=0.8)
-    ax.set_xlabel("maximum effective strain rate (1/s)")
+    ax.set_xscale("log")
+    interval_us = 1e6 * _pellets(runs)[0].attrs["strain_rate_interval_s"]
+    ax.set_xlabel(f"maximum mean strain rate (1/s), sampled over {interval_us:.4g} us")
     ax.set_ylabel("cord volume fraction at or above (%)")
     ax.legend(fontsize=7)
-    ax.set_title(f"Fig. 12: cord strain rates (calibrated up to {threshold:g} /s); QLV {reading}")
+    ax.set_title(f"Fig. 12: cord strain rates (calibrated up to {threshold:g} /s); QLV {reading}",
+                 fontsize=9)
     fig.tight_layout()
     return fig
 

@@ -38,6 +38,7 @@ import numpy as np
 import xarray as xr
 
 from cordsim.analysis import split_phases
+from cordsim.analysis.volume_fraction import fraction_at_or_above
 from cordsim.mesh.spec import MeshSpec
 from cordsim.paper import reported_value
 from cordsim.reproduction import row
@@ -92,7 +93,9 @@ class Pellet:
 class ImpactSettings:
     """Everything but the pellet (SI). ``prestretch``: engineering axial strain; ``gap``: pellet
     face to cord at t = 0; ``support_friction``: cord-support Coulomb coefficient (not stated by
-    the paper; the pellet's 0.1 is used); ``field_interval``: the mid-span sampling step."""
+    the paper; the pellet's 0.1 is used); ``field_interval``: the mid-span sampling step;
+    ``strain_rate_interval``: the sampling interval of the Fig. 12 "maximum mean strain rate"
+    (:mod:`cordsim.solver.strain_rate`; data/paper/assumptions.csv)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -109,6 +112,7 @@ class ImpactSettings:
     energy_tolerance: float = 0.05
     formulation: str = "full"
     rate_threshold: float = 77.22
+    strain_rate_interval: float = 100e-6
 
     def __post_init__(self) -> None:
         _check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -133,6 +137,8 @@ class ImpactSettings:
         _check("formulation", self.formulation, self.formulation in ("full", "reduced"),
                "full, reduced")
         _check("rate_threshold_per_s", self.rate_threshold, self.rate_threshold > 0, "> 0")
+        _check("strain_rate_interval_us", self.strain_rate_interval * 1e6,
+               0 < self.strain_rate_interval <= 0.5 * self.end_time, "(0, end_time / 2]")
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -306,7 +312,8 @@ def midspan_history(mesh, ds: xr.Dataset) -> dict[str, xr.Variable]:
 
 
 #: thresholds of the Fig. 12 (strain rate, 1/s) and Fig. 13 (max principal strain) distributions
-RATE_GRID = np.linspace(0.0, 500.0, 101)
+#: (rates log-spaced 1 to 10^4 /s: the model's cord reaches thousands per second under the pellet)
+RATE_GRID = np.geomspace(1.0, 1e4, 161)
 STRAIN_GRID = np.linspace(0.0, 1.0, 101)
 
 
@@ -316,14 +323,20 @@ def fraction_variables(mesh, ds: xr.Dataset, pellet: Pellet,
     cz = metrics.element_centroids(mesh.nodes, mesh.hexes)[:, 2]
     a, b = mesh.meta["semi_axis_x"], mesh.meta["semi_axis_y"]
     cord_diameter = 2.0 * math.sqrt(a * b)  # equal-area circle of the elliptical cord
-    vf = metrics.volume_fractions(ds.max_effective_strain_rate.values,
+    vf = metrics.volume_fractions(ds.max_sampled_strain_rate.values,
                                   ds.max_principal_strain.values, ds.element_volume.values,
                                   mesh.part, mesh.part_names, cz, settings.rate_threshold,
                                   2.0 * pellet.radius, cord_diameter, RATE_GRID, STRAIN_GRID)
+    interval_us = 1e6 * settings.strain_rate_interval
     out = {"cord_rate_fraction": xr.Variable(("rate_threshold",), vf.cord_rate.fraction, {
-        "units": "1", "long_name": "cord volume fraction with max effective strain rate >= "
-        "threshold (Fig. 12)"})}
+        "units": "1", "long_name": "cord volume fraction with maximum mean strain rate (sampled "
+        f"over {interval_us:.4g} us: max_sampled_strain_rate) >= threshold (Fig. 12)"})}
     attrs = {"cord_fraction_above_rate_threshold": vf.cord_fraction_above_rate,
+             "strain_rate_interval_s": settings.strain_rate_interval,
+             # the per-cycle instantaneous rate, for comparison only (not the paper's quantity)
+             "cord_fraction_above_rate_threshold_instantaneous": fraction_at_or_above(
+                 ds.max_effective_strain_rate.values, ds.element_volume.values,
+                 settings.rate_threshold, mask=mesh.part == mesh.part_names.index("cord")),
              "impact_zone_half_length_m": pellet.radius + cord_diameter,
              "cord_diameter_equal_area_m": cord_diameter}
     if vf.pia_strain is not None:
@@ -352,7 +365,7 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
                       field_times=fields, energy_tolerance=settings.energy_tolerance,
                       progress=False)
     wall1 = time.perf_counter()
-    ds = run_dynamic(eng, run)
+    ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval)
     wall = time.perf_counter() - wall1
     factor = full_model_factor(mesh)
     ds = ds.assign(trajectory(ds, settings.sample_rate, factor))
@@ -363,7 +376,7 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
     ds = ds.assign(fvars).assign_coords(
         rate_threshold=("rate_threshold", RATE_GRID, {"units": "1/s"}),
         strain_threshold=("strain_threshold", STRAIN_GRID, {"units": "1"}))
-    k_max = int(ds.transverse_compression.argmax())
+    k_max = int(np.argmax(ds.transverse_compression.values))
     # the mid-span histories are kept; of the displacement field only the frame of maximum
     # compression (the full record would be ~100 MB per run)
     ds = ds.isel(field_time=[k_max]).rename({"displacement": "displacement_at_max_compression"})
@@ -429,6 +442,7 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]]
 #: attributes of a run dataset summarised per run (results/tables/impact_runs.csv)
 SUMMARY_ATTRS = ("max_deformation_m", "max_transverse_compression", "max_area_reduction_cord",
                  "max_area_reduction_total", "cord_fraction_above_rate_threshold",
+                 "cord_fraction_above_rate_threshold_instantaneous", "strain_rate_interval_s",
                  "pia_fraction_strain_ge_0.20", "pia_fraction_strain_ge_0.28",
                  "pia_fraction_strain_ge_0.48", "peak_contact_force_N",
                  "max_internal_energy_cord_J", "max_internal_energy_pia_J",

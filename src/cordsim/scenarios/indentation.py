@@ -7,11 +7,22 @@ velocity v = rate x D0, D0 the initial anterior-posterior depth of the mesh's ou
 Friction (Coulomb, static = dynamic) acts on the pia-indenter and the pia-support contacts.
 
 Preload: the indenter approaches at the test velocity (reached by a short half-cosine ramp, so
-first contact is not an impact); the run's zero is the first cycle at which the full-specimen
-indenter force reaches the preload (0.2 N), as a test machine triggers on a load threshold (no
-hold: the paper states none). Compression is the indenter travel after the preload over the
-depth after preload, c = (u(t) - u(t_pre)) / D_pre with D_pre = D0 - u(t_pre); the run stops at
+first contact is not an impact); the preload (0.2 N) is reached where the full-specimen indenter
+force, averaged over ``FORCE_WINDOW`` of travel (a filtered load cell; the same window as every
+force comparison, :func:`force_at`), first equals it, dated at the window's centre (exact for a
+force linear over the window), as a test machine triggers on a load threshold (no hold: the
+paper states none). Compression is the indenter travel after the preload over the depth after
+preload, c = (u(t) - u(t_pre)) / D_pre with D_pre = D0 - u(t_pre); the run stops at
 ``final_compression``. Forces are reported for the whole specimen (4 x the quarter model's).
+
+Force readings are mean forces over each output step (contact impulse / time,
+:class:`cordsim.solver.contact.ContactImpulse`), never instantaneous samples: on a coarse mesh a
+few nodes carry the load and the per-cycle force chatters by 5-10% whether or not the mass is
+scaled (measured: the 66-element test model at 5 /s, unscaled and scaled to 2.5, 5 and 10 us),
+so one sample per output step aliases that chatter into the curve and into the preload trigger.
+The force rises slowly through the preload (~1 N/s at 0.5 /s on the smoke mesh), so a noise of
+1% of 0.2 N moves an instantaneous trigger by milliseconds: with mass scaling to 80 and 40 us the
+forces at equal travel agree to 0.3% while the compression zero differed by 1% of the depth.
 
 Gravity is left out: the whole specimen (1.2 g) weighs 12 mN, 6% of the preload, which the load
 cell's zero absorbs in the experiment.
@@ -25,6 +36,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
 from typing import Any
@@ -36,8 +48,8 @@ import xarray as xr
 from cordsim.reproduction import row
 from cordsim.scenarios.common import (build_parts, fixed_support, full_model_factor,
                                       symmetry_bcs, y_extent)
-from cordsim.solver.contact import ContactPair
-from cordsim.solver.dynamics import run_dynamic
+from cordsim.solver.contact import ContactImpulse, ContactPair
+from cordsim.solver.dynamics import interval_mean_force, interval_spans, run_dynamic
 from cordsim.solver.engine import Engine
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.model import FORMULATIONS, RunSettings
@@ -45,7 +57,7 @@ from cordsim.solver.rigid import FlatCylinder, PrescribedBody
 from cordsim.units import si_mapping
 
 #: compression window of the force comparisons (:func:`force_at`): ~8 output rows at the default
-#: output step, wide enough to average the contact chatter, narrow against the 10% study steps
+#: output step (each already a mean over its step), narrow against the 10% study steps
 FORCE_WINDOW = 0.02
 #: the less-scaled run of the mass-scaling check stops this far past its checkpoint
 CHECK_MARGIN = 0.02
@@ -172,55 +184,76 @@ def build_model(mesh, materials: Mapping[str, Mapping[str, Any]],
 
 @dataclass(frozen=True)
 class Preload:
-    """Where the preload was reached: time (s), force (N, full specimen), cycles used, depth."""
+    """Where the preload was reached: time (s, the averaging window's centre), force (N, full
+    specimen: the window mean), cycles used, depth; ``trigger_time`` (s): the window's end, the
+    time of the engine state the indentation continues from."""
 
     time: float
     force: float
     cycles: int
     depth: float  # depth after preload D_pre, m
+    trigger_time: float
 
 
 def apply_preload(model: IndentationModel, setup: IndentationSetup) -> Preload:
-    """Cycle until the full-specimen indenter force reaches ``setup.preload``.
-
-    The contact force of a cycle is evaluated at t_n (``engine.t_energy``), so that is the
-    preload time; the indenter face is then D_pre = D0 - u(t_pre) above the support."""
+    """Cycle until the full-specimen indenter force averaged over the last ``FORCE_WINDOW`` x D0
+    of travel (contact impulse over at least that span) reaches ``setup.preload``; the preload
+    time is that span's centre, the depth after preload D_pre = D0 - u(t_pre). Contact forces
+    of a cycle belong to t_n (``engine.t_energy``)."""
     eng = model.engine
-    while model.indenter_force() < setup.preload:
+    meter = ContactImpulse(eng)
+    pair = eng.contacts.index(model.indenter_pair)
+    window = FORCE_WINDOW * model.depth0 / model.velocity
+    history = deque([(0.0, 0.0)])  # (meter time, indenter impulse y), oldest first
+    force, span = 0.0, 0.0
+    while force < setup.preload:
         eng.cycle()
+        meter.update()
+        history.append((meter.time, float(meter.impulse[pair, 1])))
+        while len(history) > 1 and history[1][0] <= meter.time - window:
+            history.popleft()  # history[0]: the latest reading at least a window back
+        span = meter.time - history[0][0]
+        if span >= window:
+            force = model.factor * (history[-1][1] - history[0][1]) / span
         if model.travel(eng.t) > MAX_PRELOAD_TRAVEL * model.depth0:
             raise SimulationError(
                 f"preload {setup.preload} N not reached after {MAX_PRELOAD_TRAVEL:.0%} of the "
-                f"depth; force {model.indenter_force():.4g} N", time=eng.t)
-    t_pre = eng.t_energy
+                f"depth; mean force {force:.4g} N", time=eng.t)
+    t_pre = eng.t_energy - 0.5 * span
     if t_pre < model.travel.ramp:
         raise SimulationError(f"preload {setup.preload} N reached during the velocity ramp; "
                               f"lower indentation.approach_ramp ({setup.approach_ramp})",
                               time=t_pre)
-    return Preload(t_pre, model.indenter_force(), eng.cycles,
-                   float(model.depth0 - model.travel(t_pre)))
+    return Preload(t_pre, force, eng.cycles, float(model.depth0 - model.travel(t_pre)),
+                   eng.t_energy)
 
 
 def indent(model: IndentationModel, pre: Preload, setup: IndentationSetup,
            progress: bool | None = None) -> xr.Dataset:
     """From the preload on, indent to ``setup.final_compression`` (one output step past it, so
-    the last history row reaches it); histories with compression and both forces."""
+    the last history row reaches it); histories of compression (at each output step's middle)
+    and both forces (means over the step; the first row, a single cycle, is dropped)."""
     travel = (setup.final_compression + setup.output_step) * pre.depth
     settings = RunSettings(end_time=pre.time + travel / model.velocity,
                            output_interval=setup.output_step * pre.depth / model.velocity,
                            progress=progress)
-    ds = run_dynamic(model.engine, settings)
+    ds = run_dynamic(model.engine, settings).isel(time=slice(1, None))
     f = model.factor
-    t = ds["time"].values
+    eng = model.engine
+    i_ind, i_sup = eng.contacts.index(model.indenter_pair), eng.contacts.index(model.support_pair)
+    mean = interval_mean_force(ds)
+    # each mean spans the kicks since the previous row; it belongs to the span's middle (to half
+    # a cycle of the ~50+ cycles of an output step)
+    t_mid = ds["time"].values - 0.5 * interval_spans(ds)
     internal = ds["internal_energy"].sum("part").values
     new = {
-        "compression": ((model.travel(t) - model.travel(pre.time)) / pre.depth, "1",
+        "compression": ((model.travel(t_mid) - model.travel(pre.time)) / pre.depth, "1",
                         "transverse compression: indenter travel after preload / depth after "
-                        "preload"),
-        "indenter_force": (f * ds["contact_force"].values[:, 0, 1], "N",
-                           "force on the indenter, whole specimen"),
-        "support_force": (-f * ds["contact_force"].values[:, 1, 1], "N",
-                          "force on the support, whole specimen"),
+                        "preload, at the middle of the output step"),
+        "indenter_force": (f * mean[:, i_ind, 1], "N",
+                           "force on the indenter, whole specimen, mean over the output step"),
+        "support_force": (-f * mean[:, i_sup, 1], "N",
+                          "force on the support, whole specimen, mean over the output step"),
         "kinetic_internal_ratio": (np.divide(ds["kinetic_energy"].values, internal,
                                              out=np.zeros_like(internal), where=internal > 0),
                                    "1", "kinetic / internal energy"),
@@ -229,7 +262,8 @@ def indent(model: IndentationModel, pre: Preload, setup: IndentationSetup,
         ds[name] = xr.Variable(("time",), values, {"units": unit, "long_name": long_name})
     ds.attrs.update(
         full_model_factor=f, depth_initial_m=model.depth0, velocity_m_s=model.velocity,
-        preload_time_s=pre.time, preload_force_N=pre.force, preload_cycles=pre.cycles,
+        preload_time_s=pre.time, preload_trigger_time_s=pre.trigger_time,
+        preload_force_N=pre.force, preload_cycles=pre.cycles,
         depth_after_preload_m=pre.depth, added_mass_full_kg=f * model.engine.added_mass)
     return ds
 

@@ -216,3 +216,28 @@ class ContactPair:
         self._time_left = math.inf if speed == 0.0 else 0.25 * self.search_margin / speed
         self._cycles_left = MAX_REFRESH_CYCLES
         self._refresh_position = self.body.position.copy()
+
+
+class ContactImpulse:
+    """Cumulative impulse of every contact pair of an engine on its body (N s) and the time it
+    spans (s), from construction on: after each cycle ``update()`` adds dt_n * ``pair.force``,
+    dt_n = (dt_{n-1/2} + dt_{n+1/2}) / 2 the leapfrog kick of that force (half a step on the
+    engine's first cycle), exactly the impulse the nodes and bodies received. The difference of
+    two readings over the difference of their ``time`` is the exact mean force between them: a
+    load-cell reading that does not alias the per-cycle chatter of a few contact nodes, as an
+    instantaneous sample every output step does."""
+
+    def __init__(self, eng) -> None:
+        self.eng = eng
+        self.impulse = np.zeros((len(eng.contacts), 3))
+        self.time = 0.0
+        self._dt_prev = eng.dt_half if eng.cycles else 0.0
+
+    def update(self) -> None:
+        """Add the cycle the engine has just completed (call once after every ``eng.cycle()``)."""
+        dt_next = self.eng.dt_half
+        dt_n = 0.5 * (self._dt_prev + dt_next)
+        self._dt_prev = dt_next
+        for k, pair in enumerate(self.eng.contacts):
+            self.impulse[k] += dt_n * pair.force
+        self.time += dt_n

@@ -9,7 +9,11 @@ balance error = kinetic + internal + hourglass - external work - (its value at t
 friction energies are those the contact pairs report (already inside the external work).
 History rows hold the energies and contact forces at t_n of the cycle that computed them; body
 positions and velocities are read after the bodies advanced (t_{n+1}); fields are written at the
-first t_{n+1} at or after each requested time.
+first t_{n+1} at or after each requested time. Each row also carries the cumulative contact
+impulse and kick time (:class:`cordsim.solver.contact.ContactImpulse`), so
+:func:`interval_mean_force` gives the exact mean contact force between rows; with a
+``strain_rate_interval`` the run also records each element's sampled ("maximum mean") strain rate
+(:mod:`cordsim.solver.strain_rate`).
 """
 
 from __future__ import annotations
@@ -17,10 +21,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from cordsim.solver.contact import ContactImpulse
 from cordsim.solver.engine import Engine
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.model import RunSettings
 from cordsim.solver.progress import Progress
+from cordsim.solver.strain_rate import SampledStrainRate
 
 
 def _energies(eng: Engine) -> dict[str, np.ndarray | float]:
@@ -36,8 +42,12 @@ def _energies(eng: Engine) -> dict[str, np.ndarray | float]:
 class _Recorder:
     """Collects history rows and field snapshots while the engine runs."""
 
-    def __init__(self, eng: Engine, settings: RunSettings) -> None:
+    def __init__(self, eng: Engine, settings: RunSettings,
+                 strain_rate_interval: float | None = None) -> None:
         self.eng, self.settings = eng, settings
+        self.impulse = ContactImpulse(eng)
+        self.strain_rate = (None if strain_rate_interval is None else SampledStrainRate(
+            eng.hexes, eng.B, strain_rate_interval, eng.t, eng.x))
         self.rows: list[dict] = []
         self.next_out = eng.t
         self.field_times = sorted(settings.field_times)
@@ -47,6 +57,9 @@ class _Recorder:
 
     def after_cycle(self) -> None:
         eng, t = self.eng, self.eng.t_energy
+        self.impulse.update()
+        if self.strain_rate is not None:
+            self.strain_rate.sample(eng.t, eng.x)
         while self.field_times and eng.t >= self.field_times[0] - 1e-12 * self.settings.end_time:
             self.field_times.pop(0)
             self.fields.append((eng.t, eng.x - eng.X))
@@ -67,15 +80,19 @@ class _Recorder:
         e["contact_force"] = [np.array(p.force, dtype=float) for p in eng.contacts]
         e["contact_energy"] = [float(p.contact_energy) for p in eng.contacts]
         e["friction"] = [float(p.friction_dissipation) for p in eng.contacts]
+        e["contact_impulse"] = self.impulse.impulse.copy()
+        e["kick_time"] = self.impulse.time
         e["body_position"] = [np.array(b.position, dtype=float) for b in eng.bodies]
         e["body_velocity"] = [np.array(b.velocity, dtype=float) for b in eng.bodies]
         e["time"], e["dt"] = t, eng.dt_half
         self.rows.append(e)
 
 
-def run_dynamic(eng: Engine, settings: RunSettings) -> xr.Dataset:
-    """Run the dynamic stage from the engine's current state; returns the results dataset."""
-    rec = _Recorder(eng, settings)
+def run_dynamic(eng: Engine, settings: RunSettings,
+                strain_rate_interval: float | None = None) -> xr.Dataset:
+    """Run the dynamic stage from the engine's current state; returns the results dataset.
+    ``strain_rate_interval`` (s): also record the sampled strain rate over that interval."""
+    rec = _Recorder(eng, settings, strain_rate_interval)
     prog = Progress(settings.end_time, settings.progress, label="dynamic")
     c_start = eng.cycles
     while eng.t < settings.end_time * (1.0 - 1e-12):
@@ -90,6 +107,20 @@ def run_dynamic(eng: Engine, settings: RunSettings) -> xr.Dataset:
 
 def _stack(rows: list[dict], key: str, shape: tuple[int, ...]) -> np.ndarray:
     return np.array([np.asarray(r[key], dtype=float).reshape(shape) for r in rows])
+
+
+def interval_spans(ds: xr.Dataset) -> np.ndarray:
+    """Kick time (s) each history row's impulse covers since the previous row (the first row:
+    since the stage start, so a dataset with leading rows dropped stays consistent)."""
+    return np.diff(ds["kick_time"].values, prepend=0.0)
+
+
+def interval_mean_force(ds: xr.Dataset) -> np.ndarray:
+    """Mean contact force on each body over each row's span (:func:`interval_spans`),
+    (time, pair, 3) N: the impulse difference over the kick-time difference."""
+    impulse = ds["contact_impulse"].values
+    d_impulse = np.diff(impulse, axis=0, prepend=np.zeros((1,) + impulse.shape[1:]))
+    return d_impulse / interval_spans(ds)[:, None, None]
 
 
 def to_dataset(eng: Engine, rec: _Recorder) -> xr.Dataset:
@@ -117,6 +148,13 @@ def to_dataset(eng: Engine, rec: _Recorder) -> xr.Dataset:
                            "contact (penalty) energy"),
         "friction_dissipation": (("time", "pair"), _stack(rows, "friction", (npairs,)), "J",
                                  "friction dissipation"),
+        "contact_impulse": (("time", "pair", "component"),
+                            _stack(rows, "contact_impulse", (npairs, 3)), "N s",
+                            "cumulative impulse of the contact force on the rigid body since the "
+                            "stage start (sum of leapfrog kicks dt_n F_n)"),
+        "kick_time": (("time",), _stack(rows, "kick_time", ()), "s",
+                      "sum of the leapfrog kicks dt_n since the stage start (the span of "
+                      "contact_impulse)"),
         "body_position": (("time", "body", "component"),
                           _stack(rows, "body_position", (nbodies, 3)), "m",
                           "rigid body reference point position"),
@@ -131,7 +169,15 @@ def to_dataset(eng: Engine, rec: _Recorder) -> xr.Dataset:
          "long_name": "viscous dissipation (internal - stored, incl. bulk viscosity)"})
     data["max_effective_strain_rate"] = xr.Variable(
         ("element",), eng.out.rate_max.copy(),
-        {"units": "1/s", "long_name": "time max of effective strain rate sqrt(2/3 D':D')"})
+        {"units": "1/s", "long_name": "time max of the per-cycle instantaneous effective strain "
+         "rate sqrt(2/3 D':D') at the element centre"})
+    sampler = rec.strain_rate
+    if sampler is not None:
+        data["max_sampled_strain_rate"] = xr.Variable(("element",), sampler.max_rate.copy(), {
+            "units": "1/s", "sampling_interval_s": sampler.interval, "samples": sampler.samples,
+            "long_name": "maximum mean strain rate: time max of sqrt(2/3 dev(dE):dev(dE)) / dt, "
+            "dE the increment of the element-mean Hencky strain ln U over each sampling interval "
+            f"dt of {sampler.interval * 1e6:.4g} us"})
     data["max_principal_strain"] = xr.Variable(
         ("element",), eng.out.strain_max.copy(),
         {"units": "1", "long_name": "time max of max principal engineering strain (lambda - 1)"})

@@ -9,8 +9,9 @@ an isochoric/volumetric split law is exactly the mean-dilatation B-bar force p d
 control (total Lagrangian: a linear spring on the hourglass modes of the displacement, so its
 energy 0.5 k |q|^2 is exact).
 
-Both kernels take the material ``kernel`` (a Numba dispatcher) as an argument: the element loop
-never knows which law it calls. A call processes the part's elements ``first:last``; the engine
+Both kernels call the material through :func:`cordsim.materials.dispatch.point_update`, which
+Numba resolves from the parameter type to the law's kernel while compiling: the element loop never
+knows which law it calls, and it is cached on disk per law. A call processes the part's elements ``first:last``; the engine
 runs slices on several threads (the kernels release the GIL). Each element writes only its own
 rows, so results do not depend on the thread count. (Not ``prange``: Numba 0.68 parfors reject a
 namedtuple holding arrays, such as the QLV parameters, and drop writes into arrays reached through
@@ -25,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from cordsim.materials.dispatch import point_update
 from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.tensor import right_cauchy_green
 from cordsim.solver.tensor3 import inv3
@@ -158,8 +160,8 @@ def _natural_gradient(c, p, q, r, out):
         out[i, 2] = c[3, i] + c[5, i] * p + c[4, i] * q + c[7, i] * p * q
 
 
-@njit(nogil=True, cache=False)
-def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
+@njit(nogil=True, cache=True)
+def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
                dt_mat, dt_prev, gauss_xi, modes, faces, out):
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
     (state row of element i, point g: i * 8 + g).
@@ -243,7 +245,7 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
             for a in range(3):
                 for b in range(3):
                     Fb[a, b] = scale * F[g, a, b]
-            c, w = kernel(params, state, i * 8 + g, Fb, dt_mat, sig[g])
+            c, w = point_update(params, state, i * 8 + g, Fb, dt_mat, sig[g])
             cmax = max(cmax, c)
             stored += w * wg[g]
         Lm /= V
@@ -288,8 +290,8 @@ def full_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes
                 _principal_strain(Fm), dt_e)
 
 
-@njit(nogil=True, cache=False)
-def reduced_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
+@njit(nogil=True, cache=True)
+def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
                   dt_mat,
                   dt_prev, B, V0, gamma, hg_stiffness, faces, out):
     """One cycle of the ``reduced`` element (1 point + FB stiffness hourglass) over
@@ -335,7 +337,7 @@ def reduced_cycle(kernel, params, state, ctl, elems, first, last, mass_scale, he
                 for a in range(8):
                     acc += ve[a, r] * gx[a, s]
                 L[r, s] = acc
-        c, w = kernel(params, state, i, F, dt_mat, sig)
+        c, w = point_update(params, state, i, F, dt_mat, sig)
         V = J * V0[ge]
         div_v = L[0, 0] + L[1, 1] + L[2, 2]
         length = _length_scale(xe, faces, V)

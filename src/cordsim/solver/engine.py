@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from cordsim.materials.dispatch import register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
 from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
@@ -99,6 +100,7 @@ class Engine:
         self.parts: list[PartData] = []
         for p_idx, name in enumerate(self.part_names):
             spec = parts[name]
+            register(spec.material.params, spec.material.kernel)  # element kernels dispatch on it
             elems = np.flatnonzero(self.part_of == p_idx).astype(np.int64)
             n_points = elems.size * (8 if spec.formulation == "full" else 1)
             ctl = ElementControls(float(spec.material.density), bulk_q1, bulk_q2)
@@ -161,11 +163,11 @@ class Engine:
                     dt_prev: float) -> None:
         m = p.spec.material
         if p.spec.formulation == "full":
-            full_cycle(m.kernel, m.params, p.state, p.controls, p.elems, first, last,
+            full_cycle(m.params, p.state, p.controls, p.elems, first, last,
                        self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
                        hex8.GAUSS_XI, hex8.MODES, hex8.FACES, self.out)
         else:
-            reduced_cycle(m.kernel, m.params, p.state, p.controls, p.elems, first, last,
+            reduced_cycle(m.params, p.state, p.controls, p.elems, first, last,
                           self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
                           self.B, self.V0, self.gamma, self.hg_stiffness, hex8.FACES, self.out)
 
