@@ -7,9 +7,8 @@ machine and commit. Each figure is the best of ``--repeats`` timed runs.
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
 
-Writes a JSON list of records to ``results/bench/solver.json``. Numba does not cache functions
-compiled for a dispatcher-typed argument across processes (0.68), so each run compiles the
-element kernels once: that compile time is measured and reported per formulation.
+Writes a JSON list of records to ``results/bench/solver.json``. The first cycle's time (compile,
+or load from the disk cache) is reported per formulation.
 """
 
 from __future__ import annotations
