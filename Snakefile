@@ -15,6 +15,7 @@ include: "workflow/rules/meshes.smk"
 include: "workflow/rules/materials.smk"
 include: "workflow/rules/indentation.smk"
 include: "workflow/rules/impact.smk"
+include: "workflow/rules/gap.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 

@@ -59,6 +59,7 @@ meshes:
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.2, symmetry: quarter}
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.27, symmetry: quarter}
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
+    - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}  # gap library
 
 # Single-element responses and material fits (cordsim.fitting; Table 1, Figs 4-5).
 single_element:                       # the uniaxial tests of Figs 4-5 (model and virtual data)
@@ -158,3 +159,74 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
     rate_per_s: 0.5
     target_dt_us: 40.0       # half the 0.5 /s target: 4x less added mass
     checkpoint_compression: 0.3
+
+# Sim-to-real gap diagnosis (issue 7; cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
+gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
+  enabled: true              # false drops the gap stage from `rule all` (its library is the
+                             # study's largest cost: see docs/gap.md "Cost")
+  candidates: [rate_extension, cord_damage, pia_failure, fluid_flow]
+  cases:                     # experimental conditions simulated for the library and trials
+    impact_pellets: [I, II, III]
+    indentation_rates_per_s: [5.0, 50.0]
+  library:
+    impact_mesh: impact_h1.2_t0.13_quarter        # coarser than the study's 0.8 mm (cost); the
+    indentation_mesh: indentation_h0.8_t0.13_quarter   # virtual experiments use other meshes
+    n_runs: 24               # Latin-hypercube runs per candidate and case (<= 6 dimensions)
+    n_baseline: 12           # runs of the baseline per case (nuisances only, <= 3 dimensions)
+    n_validation: 3          # fresh runs per effect and case, never in the emulator's library
+    seed: 20261212
+    smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
+    grid_step_ms: 0.05       # the emulated trajectory's time step (20 kHz > 4,500 Hz samples)
+    impact_window_ms: 24.0   # trajectory kept from first contact (impact end_time_ms 25)
+    compression_step: 0.01   # the emulated indentation curve's step
+    final_compression: 0.72  # paper: to at least 70%
+    indentation_rates:       # mass scaling per rate (as the indentation stage)
+      - {rate_per_s: 5.0, target_dt_us: 8.0}
+      - {rate_per_s: 50.0, target_dt_us: null}
+  nuisance:                  # simulated nuisances: [low, high] of the library and the fits
+    friction: [0.05, 0.2]    # pellet/indenter and support Coulomb coefficient (paper: 0.1)
+    velocity_m_s: [4.2, 4.8] # impact velocity spread around the reported 4.5 m/s
+    cord_scale: [0.95, 1.05] # cross-section scale (specimen size; +-5%)
+  diagnosis:
+    calibration: [impact_I, indentation_r50]  # fitted; every other case is held out
+    pairs: true              # also fit every pair of candidates (superposed emulators)
+    timing_offset_max_ms: 0.5   # |tau| bound per impact trial (about two 4,500 Hz frames)
+    split_compression: 0.6   # indentation phases below / above (paper: diverges above 60%)
+    gap_threshold: 0.03      # relative RMS gap below which the cause is `none`
+    bic_margin: 10.0         # delta BIC a candidate needs ("very strong", Kass & Raftery 1995)
+    residual_fraction: 0.35  # share of the calibration gap the winner may leave
+    max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
+    n_starts: 4              # least-squares starts per model
+    seed: 0
+  virtual:                   # virtual experiments (labelled virtual everywhere)
+    impact_mesh: impact_h0.8_t0.13_quarter          # not the library's mesh
+    indentation_mesh: indentation_h0.6_t0.13_quarter
+    n_trials: 3              # specimens (trials) per case
+    velocity_sd_m_s: 0.15
+    scale_sd: 0.03
+    noise_displacement_mm: 0.02
+    noise_force_N: 0.02
+    timing_offset_sd_ms: 0.1
+    sample_rate_Hz: 4500.0   # paper: Persson (2009) trajectories at 4,500 Hz
+  paper:                     # the paper's reported gap as evidence (results/tables/gap_paper.csv)
+    n_search: 256            # emulator evaluations per candidate
+    ratio_tolerance: 0.2     # unloading ratio within 20% of the reported 2.5
+    force_tolerance: 0.1     # indentation below the split within 10% (the paper: within 1 SD)
+  blind:                     # >= 16 seeded cases; effects with no values are drawn by the seed
+    cases:
+      - {name: b01_none, seed: 101, effects: {}}
+      - {name: b02_none, seed: 102, effects: {}}
+      - {name: b03_rate_extension, seed: 103, effects: {rate_extension: {}}}
+      - {name: b04_rate_extension, seed: 104, effects: {rate_extension: {}}}
+      - {name: b05_cord_damage, seed: 105, effects: {cord_damage: {}}}
+      - {name: b06_cord_damage, seed: 106, effects: {cord_damage: {}}}
+      - {name: b07_pia_failure, seed: 107, effects: {pia_failure: {}}}
+      - {name: b08_pia_failure, seed: 108, effects: {pia_failure: {}}}
+      - {name: b09_fluid_flow, seed: 109, effects: {fluid_flow: {}}}
+      - {name: b10_fluid_flow, seed: 110, effects: {fluid_flow: {}}}
+      - {name: b11_cord_stiffness, seed: 111, effects: {cord_stiffness: {}}}
+      - {name: b12_pia_stiffening, seed: 112, effects: {pia_stiffening: {}}}
+      - {name: b13_damage_rate, seed: 113, effects: {cord_damage: {}, rate_extension: {}}}
+      - {name: b14_failure_flow, seed: 114, effects: {pia_failure: {}, fluid_flow: {}}}
+      - {name: b15_cord_damage, seed: 115, effects: {cord_damage: {}}}
+      - {name: b16_none, seed: 116, effects: {}}

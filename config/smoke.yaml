@@ -12,6 +12,7 @@ meshes:  # coarse meshes, a short impact specimen
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.0, symmetry: quarter}
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.13, symmetry: full}
+    - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}  # gap virtual trials
 
 single_element:
   n_steps: 100
@@ -41,3 +42,31 @@ indentation:                 # coarse, short: every rule, nothing here is a stud
     rate_per_s: 50.0
     target_dt_us: 1.0
     checkpoint_compression: 0.1
+
+gap:                         # coarse and few: every gap rule runs; nothing here is a result
+  candidates: [cord_damage]  # one candidate (the blind cases' effect): CI cost
+  cases:
+    impact_pellets: [I, II]  # I calibrates, II is held out
+    indentation_rates_per_s: []
+  library:
+    impact_mesh: impact_h1.5_t0.13_quarter
+    n_runs: 6                # = d + 2 for a 3-parameter effect + velocity: the smallest
+    n_baseline: 3            #   library with a thin-plate-spline emulator
+    n_validation: 1
+    impact_window_ms: 4.8    # smoke impact end_time_ms is 5
+  nuisance:                  # smoke: only the velocity varies (fewer dimensions, fewer runs)
+    friction: [0.1, 0.1]
+    cord_scale: [1.0, 1.0]
+  diagnosis:
+    calibration: [impact_I]
+    pairs: false
+    n_starts: 2
+  virtual:
+    impact_mesh: impact_h1.2_t0.13_quarter
+    n_trials: 1
+  paper:
+    n_search: 32
+  blind:
+    cases:
+      - {name: b01_none, seed: 101, effects: {}}
+      - {name: b05_cord_damage, seed: 105, effects: {cord_damage: {softening: 0.5}}}

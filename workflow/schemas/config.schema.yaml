@@ -5,7 +5,7 @@ description: >
   Material parameter ranges mirror cordsim.materials.params (a test checks they agree).
 type: object
 additionalProperties: false
-required: [materials, meshes, single_element, fitting, indentation, impact, figures]
+required: [materials, meshes, single_element, fitting, indentation, impact, figures, gap]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -75,6 +75,19 @@ $defs:
       damage: {$ref: "#/$defs/damage"}
       failure: {$ref: "#/$defs/failure"}
       drainage: {$ref: "#/$defs/drainage"}
+  gap_range:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number}
+  gap_effect_values:           # effect name -> {parameter: value}; {} = drawn with the seed
+    type: object
+    propertyNames: {enum: [rate_extension, cord_damage, pia_failure, fluid_flow,
+                           cord_stiffness, pia_stiffening]}
+    additionalProperties:
+      type: object
+      additionalProperties: {type: number}
+
   mesh_case:
     type: object
     additionalProperties: false
@@ -329,3 +342,121 @@ properties:
           rate_per_s: {type: number, exclusiveMinimum: 0, maximum: 10000}
           target_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
           checkpoint_compression: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.95}
+  gap:
+    type: object
+    additionalProperties: false
+    required: [enabled, candidates, cases, library, nuisance, diagnosis, virtual, paper, blind]
+    properties:
+      enabled: {type: boolean}
+      candidates:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [rate_extension, cord_damage, pia_failure, fluid_flow]}
+      cases:
+        type: object
+        additionalProperties: false
+        required: [impact_pellets, indentation_rates_per_s]
+        properties:
+          impact_pellets:
+            type: array
+            uniqueItems: true
+            items: {enum: [I, II, III]}
+          indentation_rates_per_s:
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 10000}
+      library:
+        type: object
+        additionalProperties: false
+        required: [impact_mesh, indentation_mesh, n_runs, n_baseline, n_validation, seed,
+                   smoothing, grid_step_ms, impact_window_ms, compression_step,
+                   final_compression, indentation_rates]
+        properties:
+          impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+          indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+          n_runs: {type: integer, minimum: 0, maximum: 10000}
+          n_baseline: {type: integer, minimum: 1, maximum: 10000}
+          n_validation: {type: integer, minimum: 0, maximum: 1000}
+          seed: {type: integer, minimum: 0}
+          smoothing: {type: number, minimum: 0, maximum: 1}
+          grid_step_ms: {type: number, exclusiveMinimum: 0, maximum: 1}
+          impact_window_ms: {type: number, exclusiveMinimum: 0, maximum: 1000}
+          compression_step: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+          final_compression: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.95}
+          indentation_rates:
+            type: array
+            items:
+              type: object
+              additionalProperties: false
+              required: [rate_per_s, target_dt_us]
+              properties:
+                rate_per_s: {type: number, exclusiveMinimum: 0, maximum: 10000}
+                target_dt_us: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1000}
+      nuisance:
+        type: object
+        additionalProperties: false
+        required: [friction, velocity_m_s, cord_scale]
+        properties:
+          friction: {$ref: "#/$defs/gap_range"}
+          velocity_m_s: {$ref: "#/$defs/gap_range"}
+          cord_scale: {$ref: "#/$defs/gap_range"}
+      diagnosis:
+        type: object
+        additionalProperties: false
+        required: [calibration, pairs, timing_offset_max_ms, split_compression, gap_threshold,
+                   bic_margin, residual_fraction, max_rel_se, n_starts, seed]
+        properties:
+          calibration:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string, pattern: "^(impact_(I|II|III)|indentation_r[0-9.]+)$"}
+          pairs: {type: boolean}
+          timing_offset_max_ms: {type: number, minimum: 0, maximum: 5}
+          split_compression: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          gap_threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          bic_margin: {type: number, minimum: 0}
+          residual_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+          max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
+          n_starts: {type: integer, minimum: 1, maximum: 100}
+          seed: {type: integer, minimum: 0}
+      virtual:
+        type: object
+        additionalProperties: false
+        required: [impact_mesh, indentation_mesh, n_trials, velocity_sd_m_s, scale_sd,
+                   noise_displacement_mm, noise_force_N, timing_offset_sd_ms, sample_rate_Hz]
+        properties:
+          impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+          indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+          n_trials: {type: integer, minimum: 1, maximum: 50}
+          velocity_sd_m_s: {type: number, minimum: 0, maximum: 2}
+          scale_sd: {type: number, minimum: 0, maximum: 0.2}
+          noise_displacement_mm: {type: number, minimum: 0, maximum: 1}
+          noise_force_N: {type: number, minimum: 0, maximum: 1}
+          timing_offset_sd_ms: {type: number, minimum: 0, maximum: 2}
+          sample_rate_Hz: {type: number, minimum: 100, maximum: 1000000}
+      paper:
+        type: object
+        additionalProperties: false
+        required: [n_search, ratio_tolerance, force_tolerance]
+        properties:
+          n_search: {type: integer, minimum: 1, maximum: 100000}
+          ratio_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+          force_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+      blind:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [name, seed, effects]
+              properties:
+                name: {type: string, pattern: "^[A-Za-z0-9_]+$"}
+                seed: {type: integer, minimum: 0}
+                effects: {$ref: "#/$defs/gap_effect_values"}

@@ -1,0 +1,227 @@
+# Gap stage (issue 7): the sim-to-real gap diagnosis (docs/gap.md). A library of runs per effect
+# (and the baseline), case and design point (cordsim.gap.library.plan names them
+# <effect>__<case>__<d|v>_<k>: one job each), the emulators' check against the validation runs,
+# the blind suite (virtual experiments with withheld effects on other meshes, each diagnosed
+# without its truth, then scored), the paper's reported gap as evidence, and -- when a user has
+# placed digitised curves in data/experimental/ -- their diagnosis.
+
+import os
+import re
+
+from cordsim.experimental import find_files
+from cordsim.gap.library import plan as gap_plan
+from cordsim.gap.space import BASELINE
+
+GAP = config["gap"]
+GAP_PLAN = gap_plan(GAP, [BASELINE, *GAP["candidates"]])
+GAP_LIBRARY_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)]
+GAP_BLIND = {c["name"]: c for c in GAP["blind"]["cases"]}
+GAP_MATERIALS = {"cord": config["materials"]["cord"], "pia": config["materials"]["pia"]}
+GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
+# digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
+GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files("indentation")]
+# channel -> the library's mesh file (a case key starts with its channel: impact_I, indentation_r5)
+GAP_LIBRARY_MESH = {ch: f"results/meshes/{GAP['library'][f'{ch}_mesh']}.npz"
+                    for ch in ("impact", "indentation")}
+GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.pdf"]
+GAP_SIM = dict(impact=config["impact"], indentation=config["indentation"],
+               library=GAP["library"], materials=GAP_MATERIALS)
+
+if GAP["enabled"]:
+    STAGE_TARGETS.extend([
+        "results/tables/gap_emulator.csv",
+        "results/tables/gap_blind.csv",
+        "results/tables/gap_blind_confusion.csv",
+        *multiext("results/figures/gap_blind", ".png", ".pdf"),
+        "results/tables/gap_paper.csv",
+        *(["results/gap/experimental/gap_report.json"] if GAP_USER_CURVES else []),
+    ])
+
+
+rule gap_library_run:
+    input:
+        warmup=NUMBA_WARMUP,
+        mesh=lambda w: GAP_LIBRARY_MESH[GAP_PLAN[w.run]["case"].split("_")[0]],
+    output:
+        "results/gap/library/{run}.nc",
+    params:
+        run=lambda w: w.run,
+        case=lambda w: GAP_PLAN[w.run]["case"],
+        point=lambda w: GAP_PLAN[w.run]["point"],
+        **GAP_SIM,
+        solver_hash=SOLVER_HASH,
+    wildcard_constraints:
+        run="[A-Za-z0-9_.]+__(impact|indentation)_[A-Za-z0-9_.]+__[dv]_[0-9]+",
+    log:
+        "results/logs/gap/library/{run}.log",
+    benchmark:
+        "results/benchmarks/gap/library/{run}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=120,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_library_run.py"
+
+
+rule gap_emulator_check:
+    input:
+        GAP_LIBRARY_NC,
+    output:
+        "results/tables/gap_emulator.csv",
+    params:
+        nuisance=GAP["nuisance"],
+        smoothing=GAP["library"]["smoothing"],
+    log:
+        "results/logs/gap/emulator_check.log",
+    benchmark:
+        "results/benchmarks/gap/emulator_check.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_emulator_check.py"
+
+
+rule gap_virtual:
+    input:
+        warmup=NUMBA_WARMUP,
+        impact_mesh=f"results/meshes/{GAP['virtual']['impact_mesh']}.npz",
+        indentation_mesh=([f"results/meshes/{GAP['virtual']['indentation_mesh']}.npz"]
+                          if GAP_HAS_INDENTATION else []),
+    output:
+        experiment=directory("results/gap/blind/{bcase}/experiment"),
+        truth="results/gap/blind/{bcase}/truth/truth.json",
+    params:
+        name=lambda w: w.bcase,
+        effects=lambda w: GAP_BLIND[w.bcase]["effects"],
+        seed=lambda w: GAP_BLIND[w.bcase]["seed"],
+        cases=GAP["cases"],
+        nuisance=GAP["nuisance"],
+        virtual=GAP["virtual"],
+        **GAP_SIM,
+        solver_hash=SOLVER_HASH,
+    wildcard_constraints:
+        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
+    log:
+        "results/logs/gap/virtual/{bcase}.log",
+    benchmark:
+        "results/benchmarks/gap/virtual/{bcase}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=600,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_virtual.py"
+
+
+GAP_DIAGNOSIS_PARAMS = dict(diagnosis=GAP["diagnosis"], candidates=GAP["candidates"],
+                            nuisance=GAP["nuisance"], smoothing=GAP["library"]["smoothing"])
+
+
+rule gap_diagnose_blind:
+    input:
+        experiment="results/gap/blind/{bcase}/experiment",  # never the truth/ folder
+        library=GAP_LIBRARY_NC,
+    output:
+        json="results/gap/blind/{bcase}/report/gap_report.json",
+        other=[f"results/gap/blind/{{bcase}}/report/{f}" for f in GAP_REPORT[1:]],
+    params:
+        experiment_dir=lambda w: f"results/gap/blind/{w.bcase}/experiment",
+        **GAP_DIAGNOSIS_PARAMS,
+    wildcard_constraints:
+        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
+    log:
+        "results/logs/gap/diagnose/{bcase}.log",
+    benchmark:
+        "results/benchmarks/gap/diagnose/{bcase}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_diagnose.py"
+
+
+rule gap_diagnose_experimental:
+    input:
+        curves=GAP_USER_CURVES,
+        library=GAP_LIBRARY_NC,
+    output:
+        json="results/gap/experimental/gap_report.json",
+        other=[f"results/gap/experimental/{f}" for f in GAP_REPORT[1:]],
+    params:
+        experiment_dir="data/experimental",
+        **GAP_DIAGNOSIS_PARAMS,
+    log:
+        "results/logs/gap/diagnose/experimental.log",
+    benchmark:
+        "results/benchmarks/gap/diagnose/experimental.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_diagnose.py"
+
+
+rule gap_blind_summary:
+    input:
+        reports=[f"results/gap/blind/{name}/report/gap_report.json" for name in sorted(GAP_BLIND)],
+        truths=[f"results/gap/blind/{name}/truth/truth.json" for name in sorted(GAP_BLIND)],
+    output:
+        table="results/tables/gap_blind.csv",
+        confusion="results/tables/gap_blind_confusion.csv",
+        figure=multiext("results/figures/gap_blind", ".png", ".pdf"),
+    params:
+        cases=sorted(GAP_BLIND),
+    log:
+        "results/logs/gap/blind_summary.log",
+    benchmark:
+        "results/benchmarks/gap/blind_summary.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_blind_summary.py"
+
+
+rule gap_paper:
+    input:
+        library=GAP_LIBRARY_NC,
+        paper="data/paper/reported.csv",
+    output:
+        "results/tables/gap_paper.csv",
+    params:
+        candidates=GAP["candidates"],
+        nuisance=GAP["nuisance"],
+        smoothing=GAP["library"]["smoothing"],
+        split_compression=GAP["diagnosis"]["split_compression"],
+        seed=GAP["diagnosis"]["seed"],
+        **GAP["paper"],
+    log:
+        "results/logs/gap/paper.log",
+    benchmark:
+        "results/benchmarks/gap/paper.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_paper.py"

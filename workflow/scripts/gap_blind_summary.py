@@ -1,0 +1,23 @@
+"""The blind suite scored against the withheld truths: results/tables/gap_blind.csv, its
+confusion table and results/figures/gap_blind.{png,pdf} (virtual data)."""
+
+import json
+
+import matplotlib.pyplot as plt
+
+from cordsim.gap import blind
+from cordsim.io import save_figure, script_logging, write_csv
+
+log = script_logging(snakemake.log[0])
+rows = []
+for name, rep_path, truth_path in zip(snakemake.params.cases, snakemake.input.reports,
+                                      snakemake.input.truths):
+    with open(rep_path) as fh, open(truth_path) as ft:
+        rows.append(blind.score_case(name, json.load(ft), json.load(fh)))
+df = blind.summary(rows)
+write_csv(df, snakemake.output.table)
+write_csv(blind.confusion(df).reset_index(), snakemake.output.confusion)
+fig = blind.figure(df)
+save_figure(fig, snakemake.output.figure[0])
+plt.close(fig)
+log.info("blind suite: %d of %d correct", int((df.outcome == "correct").sum()), len(df))
