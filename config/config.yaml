@@ -120,6 +120,21 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   strain_rate_interval_us: 100.0  # sampling of the Fig. 12 'maximum mean strain rate'
                                # (cordsim.solver.strain_rate; assumptions.csv)
 
+# The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
+studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in
+                               # the default QLV reading (materials.cord.viscoelastic.reading)
+  mesh_convergence:            # paper: Richardson extrapolation over 0.8 / 0.4 / 0.2 mm
+    meshes: [impact_h0.2_t0.13_quarter, impact_h0.4_t0.13_quarter,
+             impact_h0.8_t0.13_quarter]        # fine to coarse (Celik et al. 2008 order)
+    safety_factor: 1.25        # Celik et al. (2008): Fs = 1.25 for three or more grids
+    asymptotic_tolerance: 0.1  # in the asymptotic range when |GCI_32 / (r21^p GCI_21) - 1| <= 0.1
+  velocity:                    # Fig. 11: each pellet at the paper's velocity table values
+    levels: [min, average, max]   # columns of data/paper/velocities.csv
+  pia:                         # paper: thickness 0, 0.13, 0.20, 0.27 mm and a linear elastic pia
+    meshes: [impact_h0.8_t0_quarter, impact_h0.8_t0.13_quarter, impact_h0.8_t0.2_quarter,
+             impact_h0.8_t0.27_quarter]
+    linear_material: pia_linear   # materials entry replacing the Ogden pia on impact.mesh
+
 # Figures 1-2 take their meshes and rigid bodies from the indentation and impact sections.
 figures:
   report:

@@ -10,9 +10,12 @@ meshes:  # coarse meshes, a short impact specimen
     - {case: indentation, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: full}
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.0, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.0, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.2, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.27, symmetry: quarter}
     - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.13, symmetry: full}
-    - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}  # gap virtual trials
 
 single_element:
   n_steps: 100
@@ -70,3 +73,12 @@ gap:                         # coarse and few: every gap rule runs; nothing here
     cases:
       - {name: b01_none, seed: 101, effects: {}}
       - {name: b05_cord_damage, seed: 105, effects: {cord_damage: {softening: 0.5}}}
+
+studies:                     # coarse triplet on the 20 mm specimen: every study rule runs;
+                             # nothing here is a study result
+  mesh_convergence:          # r = 1.2 and 1.25: below Celik's 1.3 (the table says so)
+    meshes: [impact_h1_t0.13_quarter, impact_h1.2_t0.13_quarter, impact_h1.5_t0.13_quarter]
+  pia:                       # no 0 mm (bare cord) model in smoke: on the coarse 1.5 mm mesh
+                             # it fails (solver energy check at 89 us, then the contact search
+                             # misses a node crushed into the support at 1 ms); see H2's report
+    meshes: [impact_h1.5_t0.13_quarter, impact_h1.5_t0.2_quarter, impact_h1.5_t0.27_quarter]

@@ -15,7 +15,9 @@ import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
 from cordsim.io import save_figure, write_csv  # noqa: E402
+from cordsim.paper import load_table  # noqa: E402
 from cordsim.report import VIRTUAL_BADGE, read_benchmark, render, stage_costs  # noqa: E402
+from cordsim.reproduction import COLUMNS, complete, row, table  # noqa: E402
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -84,6 +86,21 @@ def test_stage_costs_sum_wall_time_per_stage(tree):
     assert costs.loc["meshes", "max_rss_mb"] == 300.0
     assert costs.loc["materials", "wall_s"] == 10.0
     assert pd.isna(costs.loc["materials", "max_rss_mb"])  # Snakemake's "-": unmeasured, not 0
+
+
+def test_stage_costs_count_a_job_for_the_stage_that_ran_it(tree):
+    # a study's impact run is benchmarked under impact/ by rule impact_run: stage_of moves it
+    bench(tree / "results/benchmarks/impact/I_overstress.tsv", [(4.0, 50.0, 4.0)])
+    bench(tree / "results/benchmarks/impact/I_mesh_h0.4.tsv", [(30.0, 80.0, 29.0)])
+    bench(tree / "results/benchmarks/studies/richardson.tsv", [(1.0, 10.0, 1.0)])
+    costs = stage_costs("results/benchmarks",
+                        {"impact/I_mesh_h0.4.tsv": "studies"}).set_index("stage")
+    assert costs.loc["impact", "n_jobs"] == 1 and costs.loc["impact", "wall_s"] == 4.0
+    assert costs.loc["studies", "n_jobs"] == 2 and costs.loc["studies", "wall_s"] == 31.0
+    assert costs.loc["studies", "max_rss_mb"] == 80.0
+    cost = section(page(tree, stage_of={"impact/I_mesh_h0.4.tsv": "studies"}),
+                   "Cost of each stage")
+    assert "<td>studies</td><td>2</td><td>31</td>" in cost
 
 
 def test_report_embeds_figures_and_renders_every_table(tree):
@@ -164,3 +181,26 @@ def test_report_open_questions_name_recorded_assumptions():
     quantities = set(paper.load_table("assumptions")["quantity"])
     for topic, names in figs["report"]["open_questions"].items():
         assert set(names) <= quantities, topic
+
+
+def test_complete_adds_every_reported_number_no_stage_wrote_with_the_reason():
+    reported = pd.DataFrame({
+        "quantity": ["transverse_compression", "unloading_duration_shortfall",
+                     "unloading_duration_shortfall", "literature_pia_damage_strain_min"],
+        "case": ["pellet_I", "mean", "mean", "jin_2006"], "value": ["63", "60", "5.2", "20"],
+        "unit": ["%", "%", "ms", "%"], "sentence": ["s"] * 4})
+    stages = table([row("transverse_compression", "pellet_I", 63.0, 61.0, "%"),
+                    row("unloading_duration_shortfall", "mean", 60.0, 50.0, "%")])
+    out = complete(stages, reported)
+    assert len(out) == 4 and list(out.columns) == COLUMNS
+    added = out.iloc[2:].set_index("unit")
+    assert added.loc["ms", "quantity"] == "unloading_duration_shortfall"
+    assert added.loc["ms", "paper"] == 5.2 and pd.isna(added.loc["ms", "project"])
+    assert added.loc["ms", "note"] == "not computed by any stage of this workflow"
+    assert added.loc["%", "note"].startswith("quoted by the paper from the literature")
+    assert complete(out, reported).equals(out)  # nothing left to add
+
+
+def test_complete_covers_the_shipped_reported_table():
+    out = complete(table([]), load_table("reported"))
+    assert len(out) == len(load_table("reported")) and out["project"].isna().all()

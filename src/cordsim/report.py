@@ -48,18 +48,23 @@ def read_benchmark(path: str | Path) -> dict[str, float]:
             "max_rss_mb": float(df["max_rss"].max())}
 
 
-def stage_costs(benchmark_root: str | Path) -> pd.DataFrame:
+def stage_costs(benchmark_root: str | Path, stage_of: Mapping[str, str] | None = None
+                ) -> pd.DataFrame:
     """Cost per stage from every ``<root>/<stage>/**/*.tsv``: number of jobs, summed wall and CPU
     time (the serial-equivalent cost; parallel jobs overlap in elapsed time) and the largest peak
-    memory. The stage is the first path component under ``benchmark_root``."""
+    memory. The stage is the first path component under ``benchmark_root``, or
+    ``stage_of[<path relative to the root>]`` for a job one stage runs for another (the studies'
+    impact runs: rule impact_run, benchmarked under ``impact/``, counted as ``studies``)."""
     root = Path(benchmark_root)
+    stage_of = dict(stage_of or {})
     rows = []
     for path in sorted(root.glob("**/*.tsv")):
-        parts = path.relative_to(root).parts
-        if len(parts) < 2:
+        rel = path.relative_to(root)
+        if len(rel.parts) < 2:
             raise ValueError(f"{path}: benchmark outside a stage folder; expected "
                              f"{root}/<stage>/.../<job>.tsv")
-        rows.append({"stage": parts[0], **read_benchmark(path)})
+        rows.append({"stage": stage_of.get(rel.as_posix(), rel.parts[0]),
+                     **read_benchmark(path)})
     columns = ["stage", "n_jobs", "wall_s", "cpu_s", "max_rss_mb"]
     if not rows:
         return pd.DataFrame(columns=columns)
@@ -80,7 +85,7 @@ def virtual_rows(df: pd.DataFrame) -> pd.Series:
 def render(inputs: Sequence[str | Path], *, expected: Sequence[str], tables: Mapping[str, str],
            assumptions: pd.DataFrame, open_questions: Mapping[str, Sequence[str]],
            virtual_figures: Sequence[str], benchmark_root: str | Path, title: str,
-           unbenchmarked: Sequence[str] = ()) -> str:
+           unbenchmarked: Sequence[str] = (), stage_of: Mapping[str, str] | None = None) -> str:
     """The report page as one HTML string.
 
     ``inputs``: every file the report was given; ``expected``: the paths a complete study has
@@ -89,7 +94,8 @@ def render(inputs: Sequence[str | Path], *, expected: Sequence[str], tables: Map
     quantities of ``assumptions`` (its ``quantity`` column) that answer it;
     ``virtual_figures``: figure stems (``fig4``) built on virtual data (flagged where present);
     ``unbenchmarked``: rules without a ``benchmark:`` directive, whose cost the stage sums
-    cannot include (named, not hidden)."""
+    cannot include (named, not hidden); ``stage_of``: benchmark path (relative to
+    ``benchmark_root``) -> the stage its cost counts for (:func:`stage_costs`)."""
     paths = [Path(p) for p in inputs]
     given = {p.as_posix() for p in paths}
     missing = [p for p in expected if Path(p).as_posix() not in given]
@@ -110,7 +116,7 @@ def render(inputs: Sequence[str | Path], *, expected: Sequence[str], tables: Map
         body.append(_section(heading, content))
     body.append(_section("Figures", "".join(_figure(p, p.stem in set(virtual_figures))
                                             for p in paths if p.suffix == ".png")))
-    body.append(_section("Cost of each stage", _costs(benchmark_root, unbenchmarked)))
+    body.append(_section("Cost of each stage", _costs(benchmark_root, unbenchmarked, stage_of)))
     body.append(_section("Inputs given", "<ul>" + "".join(
         f"<li><code>{html.escape(p.as_posix())}</code></li>" for p in paths) + "</ul>"))
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -183,8 +189,9 @@ def _figure(path: Path, virtual: bool) -> str:
             f"</code> (PDF: <code>{html.escape(pdf)}</code>){badge}</figcaption></figure>")
 
 
-def _costs(benchmark_root: str | Path, unbenchmarked: Sequence[str]) -> str:
-    df = stage_costs(benchmark_root)
+def _costs(benchmark_root: str | Path, unbenchmarked: Sequence[str],
+           stage_of: Mapping[str, str] | None) -> str:
+    df = stage_costs(benchmark_root, stage_of)
     unmeasured = ("" if not unbenchmarked else
                   f'<p class="missing">Not measured (no <code>benchmark:</code> directive), so not '
                   f"in the sums: {', '.join(html.escape(r) for r in unbenchmarked)}.</p>")

@@ -1,7 +1,8 @@
 """The reproduction table: every number the paper reports beside the project's value.
 
 Each stage writes its own rows (``results/tables/reproduction/<stage>.csv``) with :func:`row`;
-the report stage concatenates them with :func:`combine` into ``results/tables/reproduction.csv``.
+the report stage concatenates them with :func:`combine` into ``results/tables/reproduction.csv``
+and :func:`complete` adds a row, saying why it is empty, for every reported number no stage wrote.
 ``rel_diff`` is always computed here, never typed in.
 """
 
@@ -45,3 +46,24 @@ def combine(paths: Iterable[str | Path]) -> pd.DataFrame:
     if not frames:
         return table([])
     return pd.concat(frames, ignore_index=True)
+
+
+#: reported quantities that the paper quotes from other work: no model output can reproduce them
+QUOTED_PREFIXES = ("literature_", "experimental_")
+
+
+def complete(df: pd.DataFrame, reported: pd.DataFrame) -> pd.DataFrame:
+    """``df`` plus one row per (quantity, case, unit) of ``reported`` (data/paper/reported.csv,
+    ``cordsim.paper.load_table("reported")``) that no stage wrote: the paper's value as printed,
+    no project value, and why (a number the paper quotes from the literature or the experiment,
+    or one no stage of the workflow computes)."""
+    have = set(zip(df["quantity"], df["case"], df["unit"]))
+    rows = []
+    for r in reported.itertuples():
+        if (r.quantity, r.case, r.unit) in have:
+            continue
+        why = ("quoted by the paper from the literature or the experiment, not a model result"
+               if r.quantity.startswith(QUOTED_PREFIXES)
+               else "not computed by any stage of this workflow")
+        rows.append(row(r.quantity, r.case, float(r.value), math.nan, r.unit, why))
+    return pd.concat([df, table(rows)], ignore_index=True) if rows else df

@@ -29,24 +29,50 @@ IMPACT = {"impact_run": 2, "impact_figure": 5, "impact_qlv_reading": 1, "impact_
 INDENTATION = {"indentation_run": 2, "fig6": 1, "indentation_convergence": 1,
                "indentation_mass_scaling": 1, "indentation_reproduction": 1,
                "indentation_runs_table": 1}
+# The studies' impact runs (smoke: pellet I in the default reading): 2 finer meshes of the GCI
+# triplet (its coarse member is the validation run), 3 velocities, pia 0.2 / 0.27 mm (0.13 mm is
+# the validation run; smoke has no 0 mm model) and the linear elastic pia: 8 runs; then their
+# tables and figures
+STUDY_RUNS = {"mesh": 2, "velocity": 3, "pia_ogden": 2, "pia_linear": 1}
+STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_reproduction": 1}
+
+
+def runs(*groups):
+    """impact_run jobs: the 2 validation runs plus the study runs of ``groups``."""
+    return {"impact_run": 2 + sum(STUDY_RUNS[g] for g in groups)}
 
 
 @pytest.mark.parametrize(
     "change, expected",
     [
-        (  # the cord is in both validation cases: both rerun, with the cord's fit and Fig. 4
+        (  # the cord is in both validation cases and every study run: all rerun
             {"materials": {"cord": {"mu_Pa": 210.0}}},
             {"single_element_cord": 2, "virtual_cord_curves": 1, "fit_material": 1, "fig4": 1,
-             "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **REPORT},
+             "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **STUDIES,
+             **runs(*STUDY_RUNS), **REPORT},
         ),
-        (  # a pia material value: both cases and the pia fit, never the cord's
+        (  # a pia material value: both cases, the pia fit and every study run with an Ogden pia
+            # -- never the linear elastic pia run
             {"materials": {"pia": {"alpha": 12.0}}},
             {"single_element_pia": 1, "virtual_pia_curves": 1, "fit_material": 1, "fig5": 1,
-             "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **REPORT},
+             "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **STUDIES,
+             **runs("mesh", "velocity", "pia_ogden"), **REPORT},
         ),
-        (  # the pellet velocity: the impact case only
+        (  # the linear elastic pia's modulus: its one run, the pia table, Fig. 10, the rows
+            {"materials": {"pia_linear": {"E_Pa": 40.0e+6}}},
+            {"impact_run": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
+             **REPORT},
+        ),
+        (  # the pellet velocity: the impact case and the studies at the reported velocity --
+            # never the velocity study (the paper's table gives its velocities) or Figs 3, 11
             {"impact": {"velocity_m_s": 4.0}},
-            {**IMPACT, **REPORT},
+            {**IMPACT, **runs("mesh", "pia_ogden", "pia_linear"),
+             "study_richardson": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
+             **REPORT},
+        ),
+        (  # the GCI safety factor: the convergence table and the rows, no simulation
+            {"studies": {"mesh_convergence": {"safety_factor": 1.5}}},
+            {"study_richardson": 1, "study_reproduction": 1, **REPORT},
         ),
         (  # the indenter friction: the indentation case only
             {"indentation": {"model": {"indenter_friction": 0.2}}},

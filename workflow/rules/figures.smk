@@ -16,6 +16,10 @@ for _key, _mesh in (("indentation.mesh", INDENTATION_CFG["mesh"]), ("impact.mesh
                          f"allowed: one of {sorted(MESHES)} (meshes.builds)")
 
 REPORT = "results/report.html"
+# Benchmark file (relative to results/benchmarks) -> the stage whose cost it is, for jobs a stage
+# runs through another stage's rule: the studies' simulations are impact_run jobs (studies.smk,
+# included before this file, names them); empty when no such stage is included.
+BENCHMARK_STAGES = globals().get("STUDY_BENCHMARK_STAGES", {})
 # What a complete study gives the report: every figure of the paper and the tables it is read
 # with. The report names each one that is absent.
 EXPECTED_FIGURES = [f"fig{i}" for i in range(1, 14)]
@@ -24,7 +28,25 @@ EXPECTED_TABLES = {
     "Table 1: material parameters, fitted vs paper": "results/tables/table1.csv",
     "Mesh quality": "results/meshes/quality.csv",
     "QLV reading: both readings vs the paper's impact numbers": "results/tables/qlv_reading.csv",
+    "Mesh convergence: Richardson extrapolation and GCI (Celik et al. 2008)":
+        "results/tables/richardson.csv",
+    "Pia study: thickness and linear elastic pia": "results/tables/pia_study.csv",
+    "Velocity sensitivity: the paper's min / average / max pellet velocities":
+        "results/tables/velocity_study.csv",
 }
+# The gap diagnosis (issue 7, gap.smk) when its stage is enabled: every row of these tables comes
+# from virtual experiments or the emulated model (their headings and `source` column say so).
+if config["gap"]["enabled"]:
+    EXPECTED_TABLES.update({
+        "Gap diagnosis, blind suite on virtual experiments (shrinkage per case)":
+            "results/tables/gap_blind.csv",
+        "Gap diagnosis, blind suite confusion table (virtual)":
+            "results/tables/gap_blind_confusion.csv",
+        "Gap diagnosis: the paper's reported gap, which candidates can produce it (emulated "
+        "model)": "results/tables/gap_paper.csv",
+        "Gap diagnosis: emulator error on fresh simulations (virtual)":
+            "results/tables/gap_emulator.csv",
+    })
 # Figures whose stage falls back to virtual (generated) data when data/experimental/<kind> holds
 # no user files: the material fits (Figs 4-5, materials.smk) and the trial averages of Fig. 3
 # (issue 8). The figures that only compare with experiment (6-13) draw no data instead, which is
@@ -32,6 +54,9 @@ EXPECTED_TABLES = {
 FIGURE_DATA_KIND = {"fig3": "impact", "fig4": "cord_compression", "fig5": "pia_tension"}
 VIRTUAL_FIGURES = sorted((f for f, kind in FIGURE_DATA_KIND.items() if not find_files(kind)),
                          key=lambda f: int(f[3:]))
+if config["gap"]["enabled"]:  # the blind suite runs on virtual experiments only
+    EXPECTED_FIGURES.append("gap_blind")
+    VIRTUAL_FIGURES.append("gap_blind")
 
 STAGE_TARGETS.extend([
     *multiext("results/figures/fig1", ".png", ".pdf"),
@@ -103,6 +128,7 @@ rule report:
         # rules whose cost the stage sums miss (a function: rules included later count too)
         unbenchmarked=lambda w: sorted(r.name for r in workflow.rules
                                        if r.benchmark is None and r.name != "all"),
+        benchmark_stages=BENCHMARK_STAGES,
     log:
         "results/logs/report/report.log",
     benchmark:

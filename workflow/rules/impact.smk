@@ -4,10 +4,10 @@
 # case's reproduction rows (from the default reading).
 
 import os
-import re
 
 from cordsim.experimental import find_files
 from cordsim.scenarios.impact import plan
+from cordsim.studies import impact_run_resources
 
 IMP = config["impact"]
 IMP_PLAN = plan(IMP, config["materials"])
@@ -27,25 +27,35 @@ STAGE_TARGETS.extend([
 REPRODUCTION_PARTS.append("results/tables/reproduction/impact.csv")
 
 
+# Every impact simulation: run name -> IMP_PLAN's spec plus its mesh. The validation runs are
+# these; stages included later (studies.smk) add their variants (another mesh, velocity or pia
+# material) before the DAG is built, so impact_run looks runs up by name, not by pattern (an
+# unplanned name stops the DAG with a KeyError naming it).
+IMP_RUNS = {run: {**spec, "mesh": IMP["mesh"]} for run, spec in IMP_PLAN.items()}
+
+
 rule impact_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=f"results/meshes/{IMP['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{IMP_RUNS[w.run]['mesh']}.npz",
     output:
         "results/impact/{run}.nc",
     params:
         run=lambda w: w.run,
-        pellet=lambda w: IMP_PLAN[w.run]["pellet"],
-        section=lambda w: IMP_PLAN[w.run]["section"],
-        materials=lambda w: IMP_PLAN[w.run]["materials"],
+        pellet=lambda w: IMP_RUNS[w.run]["pellet"],
+        section=lambda w: IMP_RUNS[w.run]["section"],
+        materials=lambda w: IMP_RUNS[w.run]["materials"],
         solver_hash=SOLVER_HASH,
     wildcard_constraints:
-        run="|".join(re.escape(name) for name in sorted(IMP_PLAN)),
+        run=r"[A-Za-z0-9_.]+",
     log:
         "results/logs/impact/{run}.log",
     benchmark:
         "results/benchmarks/impact/{run}.tsv"
     threads: 1
+    resources:  # by the run's mesh: a 0.2 mm run costs ~256x a 0.8 mm one
+        mem_mb=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["mem_mb"],
+        runtime=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["runtime"],
     conda:
         "../envs/cordsim.yaml"
     script:

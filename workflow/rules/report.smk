@@ -4,7 +4,8 @@
 
 rule reproduction_table:
     input:
-        REPRODUCTION_PARTS,
+        parts=REPRODUCTION_PARTS,
+        paper="data/paper/reported.csv",
     output:
         "results/tables/reproduction.csv",
     log:

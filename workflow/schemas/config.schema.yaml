@@ -5,7 +5,7 @@ description: >
   Material parameter ranges mirror cordsim.materials.params (a test checks they agree).
 type: object
 additionalProperties: false
-required: [materials, meshes, single_element, fitting, indentation, impact, figures, gap]
+required: [materials, meshes, single_element, fitting, indentation, impact, figures, gap, studies]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -460,3 +460,43 @@ properties:
                 name: {type: string, pattern: "^[A-Za-z0-9_]+$"}
                 seed: {type: integer, minimum: 0}
                 effects: {$ref: "#/$defs/gap_effect_values"}
+  studies:
+    type: object
+    additionalProperties: false
+    required: [mesh_convergence, velocity, pia]
+    properties:
+      mesh_convergence:
+        type: object
+        additionalProperties: false
+        required: [meshes, safety_factor, asymptotic_tolerance]
+        properties:
+          meshes:
+            type: array
+            minItems: 3
+            maxItems: 3
+            uniqueItems: true
+            items: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+            description: three impact meshes, fine to coarse
+          safety_factor: {type: number, minimum: 1, maximum: 3}
+          asymptotic_tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      velocity:
+        type: object
+        additionalProperties: false
+        required: [levels]
+        properties:
+          levels:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [min, average, max]}
+      pia:
+        type: object
+        additionalProperties: false
+        required: [meshes, linear_material]
+        properties:
+          meshes:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+          linear_material: {enum: [pia_linear]}

@@ -11,7 +11,8 @@ page = render(list(snakemake.input.results), expected=list(p.expected), tables=d
               assumptions=pd.read_csv(snakemake.input.assumptions),
               open_questions={k: list(v) for k, v in p.open_questions.items()},
               virtual_figures=list(p.virtual_figures), benchmark_root=p.benchmark_root,
-              title=p.title, unbenchmarked=list(p.unbenchmarked))
+              title=p.title, unbenchmarked=list(p.unbenchmarked),
+              stage_of=dict(p.benchmark_stages))
 with atomic_path(snakemake.output[0]) as tmp:
     tmp.write_text(page, encoding="utf-8")
 log.info("wrote %s (%d inputs, %d kB)", snakemake.output[0], len(snakemake.input.results),

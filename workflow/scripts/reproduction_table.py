@@ -1,9 +1,11 @@
-"""Concatenate the stages' reproduction rows into results/tables/reproduction.csv."""
+"""Concatenate the stages' reproduction rows into results/tables/reproduction.csv, with a row
+for every reported number no stage wrote (saying why)."""
 
 from cordsim.io import script_logging, write_csv
-from cordsim.reproduction import combine
+from cordsim.paper import load_table
+from cordsim.reproduction import combine, complete
 
 log = script_logging(snakemake.log[0])
-df = combine(snakemake.input)
+df = complete(combine(snakemake.input.parts), load_table("reported"))
 write_csv(df, snakemake.output[0])
-log.info("%d rows from %d stage tables", len(df), len(snakemake.input))
+log.info("%d rows from %d stage tables", len(df), len(snakemake.input.parts))

@@ -44,6 +44,11 @@ set-threads:
   impact_qlv_reading: 1
   impact_reproduction: 1
   impact_figure: 1
+  # studies (their simulations are impact_run jobs)
+  study_richardson: 1
+  study_table: 1
+  study_figure: 1
+  study_reproduction: 1
   # assembly
   reproduction_table: 1
   fig1: 1
@@ -67,11 +72,18 @@ set-resources:
   indentation_mass_scaling: {mem_mb: 2000, runtime: 10}
   indentation_reproduction: {mem_mb: 1000, runtime: 5}
   fig6: {mem_mb: 2000, runtime: 10}
-  impact_run: {mem_mb: 4000, cpus_per_task: 4, runtime: 120}   # 0.8 mm quarter: relax + 25 ms
+  # impact_run's mem_mb and runtime come from the rule, per mesh (cordsim.studies.
+  # impact_run_resources: 0.8 mm 1.1 GB / 60 min; 0.4 mm 2 GB / 16 h; 0.2 mm 8.7 GB / 256 h at
+  # today's solver speed, issue 9): a value here would give every mesh the same limit
+  impact_run: {cpus_per_task: 4}
   impact_runs_table: {mem_mb: 2000, runtime: 10}
   impact_qlv_reading: {mem_mb: 2000, runtime: 10}
   impact_reproduction: {mem_mb: 2000, runtime: 10}
   impact_figure: {mem_mb: 4000, runtime: 15}          # per-element maxima of every run
+  study_richardson: {mem_mb: 2000, runtime: 10}     # reads the 0.2 mm runs' datasets
+  study_table: {mem_mb: 2000, runtime: 10}
+  study_figure: {mem_mb: 4000, runtime: 15}
+  study_reproduction: {mem_mb: 1000, runtime: 5}
   reproduction_table: {mem_mb: 1000, runtime: 5}
   fig1: {mem_mb: 2000, runtime: 10}                  # smoke: 2.8 s, 161 MB
   fig2: {mem_mb: 2000, runtime: 10}

@@ -1,0 +1,15 @@
+"""The studies' rows of the reproduction table: results/tables/reproduction/studies.csv."""
+
+import pandas as pd
+
+from cordsim.experimental import read_curve
+from cordsim.io import script_logging, write_csv
+from cordsim.reproduction import table
+from cordsim.studies import reproduction_rows
+
+log = script_logging(snakemake.log[0])
+inp = snakemake.input
+curves = [read_curve(path, "impact") for path in inp.curves]
+df = table(reproduction_rows(pd.read_csv(inp.richardson), pd.read_csv(inp.pia), curves))
+write_csv(df, snakemake.output[0])
+log.info("wrote %s\n%s", snakemake.output[0], df.to_string(index=False))
