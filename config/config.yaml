@@ -119,6 +119,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   rate_threshold_per_s: 77.22  # paper: highest calibrated strain rate (Fig. 12)
   strain_rate_interval_us: 100.0  # sampling of the Fig. 12 'maximum mean strain rate'
                                # (cordsim.solver.strain_rate; assumptions.csv)
+  max_dt_us: 2.0               # step bound: the pia-free model (cord alone ~35 us) would let the
+                               # pellet move a node 10-20% of an element per step (pia: ~1 us)
 
 # The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
 studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in

@@ -78,7 +78,6 @@ studies:                     # coarse triplet on the 20 mm specimen: every study
                              # nothing here is a study result
   mesh_convergence:          # r = 1.2 and 1.25: below Celik's 1.3 (the table says so)
     meshes: [impact_h1_t0.13_quarter, impact_h1.2_t0.13_quarter, impact_h1.5_t0.13_quarter]
-  pia:                       # no 0 mm (bare cord) model in smoke: on the coarse 1.5 mm mesh
-                             # it fails (solver energy check at 89 us, then the contact search
-                             # misses a node crushed into the support at 1 ms); see H2's report
-    meshes: [impact_h1.5_t0.13_quarter, impact_h1.5_t0.2_quarter, impact_h1.5_t0.27_quarter]
+  pia:
+    meshes: [impact_h1.5_t0_quarter, impact_h1.5_t0.13_quarter, impact_h1.5_t0.2_quarter,
+             impact_h1.5_t0.27_quarter]

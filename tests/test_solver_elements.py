@@ -157,3 +157,18 @@ def test_pressure_force_equals_mean_dilatation_force(formulation):
     expected = -1e3 * dV
     got = eng.f_int[mesh.hexes[0]]
     assert np.abs(got - expected).max() < 1e-6 * np.abs(expected).max()
+
+
+def test_max_dt_bounds_the_step_and_is_validated(elastic):
+    """``max_dt`` caps the step the engine takes (initial and every cycle) and leaves it alone
+    where the stable step is smaller; a non-positive bound is refused with its name."""
+    mesh = box_mesh((1e-3, 1e-3, 1e-3), (1, 1, 1))
+    stable = Engine(mesh, {"box": PartSpec(elastic, "full")}).dt_half
+    capped = Engine(mesh, {"box": PartSpec(elastic, "full")}, max_dt=0.25 * stable)
+    assert capped.dt_half == 0.25 * stable
+    capped.cycle()
+    assert capped.dt_half == 0.25 * stable
+    loose = Engine(mesh, {"box": PartSpec(elastic, "full")}, max_dt=4.0 * stable)
+    assert loose.dt_half == stable
+    with pytest.raises(ValueError, match="max_dt"):
+        Engine(mesh, {"box": PartSpec(elastic, "full")}, max_dt=0.0)

@@ -225,7 +225,7 @@ properties:
                prestretch, friction, support_friction, penalty_scale, gap_mm, gravity_m_s2,
                end_time_ms, output_interval_us, field_interval_us, sample_rate_Hz,
                relax_tolerance, relax_max_cycles, energy_tolerance, formulation,
-               rate_threshold_per_s, strain_rate_interval_us]
+               rate_threshold_per_s, strain_rate_interval_us, max_dt_us]
     properties:
       mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
       readings:
@@ -263,6 +263,7 @@ properties:
       formulation: {enum: [full, reduced]}
       rate_threshold_per_s: {type: number, exclusiveMinimum: 0}
       strain_rate_interval_us: {type: number, exclusiveMinimum: 0, maximum: 500000}
+      max_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
   figures:
     type: object
     additionalProperties: false

@@ -95,7 +95,10 @@ class ImpactSettings:
     face to cord at t = 0; ``support_friction``: cord-support Coulomb coefficient (not stated by
     the paper; the pellet's 0.1 is used); ``field_interval``: the mid-span sampling step;
     ``strain_rate_interval``: the sampling interval of the Fig. 12 "maximum mean strain rate"
-    (:mod:`cordsim.solver.strain_rate`; data/paper/assumptions.csv)."""
+    (:mod:`cordsim.solver.strain_rate`; data/paper/assumptions.csv); ``max_dt``: an upper bound
+    on the time step (the pia-free model's cord alone allows ~35 us, in which the pellet moves a
+    node 10-20% of an element and the penalty contact loses energy; the pia models step at
+    ~1 us and never reach it)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -113,6 +116,7 @@ class ImpactSettings:
     formulation: str = "full"
     rate_threshold: float = 77.22
     strain_rate_interval: float = 100e-6
+    max_dt: float = 2e-6
 
     def __post_init__(self) -> None:
         _check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -139,6 +143,8 @@ class ImpactSettings:
         _check("rate_threshold_per_s", self.rate_threshold, self.rate_threshold > 0, "> 0")
         _check("strain_rate_interval_us", self.strain_rate_interval * 1e6,
                0 < self.strain_rate_interval <= 0.5 * self.end_time, "(0, end_time / 2]")
+        _check("max_dt_us", self.max_dt * 1e6, 0 < self.max_dt <= self.output_interval,
+               "(0, output_interval]")
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -189,7 +195,8 @@ def prestretched_engine(mesh, materials: Mapping[str, Mapping[str, Any]],
     bcs += symmetry_bcs(mesh)
     pinned = (1,) if "symmetry_x" in sets else (0, 1)
     bcs.append(NodalBC(np.array([_axis_end_node(mesh)]), pinned))
-    eng = Engine(mesh, build_parts(mesh, materials, settings.formulation), bcs=bcs)
+    eng = Engine(mesh, build_parts(mesh, materials, settings.formulation), bcs=bcs,
+                 max_dt=settings.max_dt)
     if settings.prestretch == 0.0:  # stress-free reference: nothing to relax
         return eng, RelaxResult(0, 0.0, 0.0)
     eng.x[:] = mesh.nodes * np.array([lam**-0.5, lam**-0.5, lam])

@@ -62,8 +62,12 @@ class Engine:
                  bcs: Sequence[NodalBC] = (), contacts: Sequence = (), bodies: Sequence = (),
                  gravity: Sequence[float] | None = None, dt_safety: float = 0.9,
                  bulk_q1: float = 1.5, bulk_q2: float = 0.06,
-                 target_dt: float | None = None, min_elements_per_thread: int = 1000) -> None:
-        check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity)
+                 target_dt: float | None = None, max_dt: float | None = None,
+                 min_elements_per_thread: int = 1000) -> None:
+        check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt)
+        # an upper bound on the step (None: the stable step alone): a soft model whose stable
+        # step lets a fast contact move a node a large share of an element per cycle
+        self.max_dt = np.inf if max_dt is None else float(max_dt)
         # below this many elements per thread a part runs on one thread (pool overhead ~50 us)
         self.min_elements_per_thread = max(1, int(min_elements_per_thread))
         self.X = np.ascontiguousarray(mesh.nodes, dtype=np.float64)
@@ -157,7 +161,7 @@ class Engine:
     def _initial_dt(self) -> float:
         dts = [np.min(self._element_dt0(p.elems, p.spec.material.wave_speed0)
                       * np.sqrt(self.mass_scale[p.elems])) for p in self.parts if p.elems.size]
-        return self.dt_safety * min(dts)
+        return min(self.dt_safety * min(dts), self.max_dt)
 
     def _part_slice(self, p: PartData, first: int, last: int, dt_mat: float,
                     dt_prev: float) -> None:
@@ -189,7 +193,7 @@ class Engine:
                 job.result()
         self._check_elements()
         gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
-        return self.dt_safety * float(np.min(self.out.dt))
+        return min(self.dt_safety * float(np.min(self.out.dt)), self.max_dt)
 
     def _check_elements(self) -> None:
         bad = np.flatnonzero(self.out.status)

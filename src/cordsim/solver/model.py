@@ -106,12 +106,14 @@ class RunSettings:
 
 
 def check_engine_controls(dt_safety: float, bulk_q1: float, bulk_q2: float,
-                          target_dt: float | None, gravity: Sequence[float] | None) -> None:
+                          target_dt: float | None, gravity: Sequence[float] | None,
+                          max_dt: float | None = None) -> None:
     """Validate the Engine's numerical controls (ranges named in the error)."""
     _check_range("dt_safety", dt_safety, 0.0, 1.0, lo_open=True)
     _check_range("bulk_q1", bulk_q1, 0.0, 10.0)
     _check_range("bulk_q2", bulk_q2, 0.0, 1.0)
-    if target_dt is not None:
-        _check_range("target_dt", target_dt, 0.0, np.inf, lo_open=True)
+    for key, value in (("target_dt", target_dt), ("max_dt", max_dt)):
+        if value is not None:
+            _check_range(key, value, 0.0, np.inf, lo_open=True)
     if gravity is not None and len(gravity) != 3:
         raise ValueError(f"gravity = {gravity!r}; allowed: a 3-vector in m/s^2")
