@@ -172,3 +172,18 @@ def test_max_dt_bounds_the_step_and_is_validated(elastic):
     assert loose.dt_half == stable
     with pytest.raises(ValueError, match="max_dt"):
         Engine(mesh, {"box": PartSpec(elastic, "full")}, max_dt=0.0)
+
+
+def test_laws_outside_the_package_stay_out_of_the_disk_cache():
+    """A parameter type defined outside cordsim (this test module's) runs through the uncached
+    element kernels: in the cached ones' index it would make the cache unreadable for every
+    process that cannot import its module (it broke the CI smoke run once)."""
+    from cordsim.solver import elements
+
+    mesh = box_mesh((1e-3, 1e-3, 1e-3), (1, 1, 1))
+    for formulation in ("full", "reduced"):
+        Engine(mesh, {"box": PartSpec(_PressureMaterial(), formulation)}).element_pass(1e-6, 0.0)
+    for cached, uncached in ((elements.full_cycle, elements.full_cycle_uncached),
+                             (elements.reduced_cycle, elements.reduced_cycle_uncached)):
+        assert not any("_PressureParams" in str(sig) for sig in cached.signatures)
+        assert any("_PressureParams" in str(sig) for sig in uncached.signatures)

@@ -8,6 +8,11 @@ Numba resolves it while typing to the kernel :func:`register`-ed for that parame
 (:func:`cordsim.materials.build` registers every material it builds) and inlines the call, so
 the loops' signatures hold data types only and are cached. A parameter type belongs to one
 kernel: registering another for it raises, so a cached loop can never call the wrong law.
+
+The cache index of a loop lists every signature it was compiled for, and each process that loads
+it unpickles them all: a parameter type defined outside the package (a test's or a user's own
+law) would make that index unreadable wherever its module cannot be imported. Loops therefore
+keep an uncached twin for such laws (:func:`cacheable` decides).
 """
 
 from __future__ import annotations
@@ -28,6 +33,12 @@ def register(params: NamedTuple, kernel: Callable) -> None:
     if known is not kernel:
         raise ValueError(f"parameter type {key} is already bound to {known.__name__}; a law "
                          f"needs its own parameter type to bind {kernel.__name__}")
+
+
+def cacheable(params: NamedTuple) -> bool:
+    """Whether loops over this law's points may use the disk cache: only for parameter types of
+    the package itself (importable by every process that reads the cache)."""
+    return type(params).__module__.startswith("cordsim.")
 
 
 def point_update(p, state, q, F, dt, sigma):

@@ -15,7 +15,7 @@ import xarray as xr
 from numba import literal_unroll, njit
 from numba.extending import overload
 
-from cordsim.materials.dispatch import point_update, register
+from cordsim.materials.dispatch import cacheable, point_update, register
 
 _MAX_ITER = 60
 
@@ -36,8 +36,9 @@ def uniaxial_response(material, strain_rate_per_s: float, final_strain: float,
     strain = final_strain * time / duration
     stretch = 1.0 + strain
     register(material.params, material.kernel)  # the loop dispatches on the parameter type
-    lateral, true_stress = _uniaxial_loop(material.params, material.new_state(2),
-                                          stretch, duration / n_steps)
+    loop = _uniaxial_loop if cacheable(material.params) else _uniaxial_loop_uncached
+    lateral, true_stress = loop(material.params, material.new_state(2), stretch,
+                                duration / n_steps)
     nominal = true_stress * lateral**2  # force / undeformed area: current area is lt^2 A0
 
     def var(values, units, long_name):
@@ -82,7 +83,7 @@ def _copy_row_impl(state, src, dst):
     return impl
 
 
-@njit(cache=True)
+@njit(inline="always", cache=True)
 def _lateral_stress(p, state, F, lateral, dt, sigma):
     """Lateral Cauchy stress at trial ``lateral`` from the committed state (row 0 -> row 1)."""
     _copy_row(state, 0, 1)
@@ -118,3 +119,8 @@ def _uniaxial_loop(p, state, stretch, dt):
         lateral[k] = x1
         axial[k] = sigma[0]
     return lateral, axial
+
+
+#: the loop without the disk cache, for laws whose parameter type is not the package's
+#: (cordsim.materials.dispatch.cacheable)
+_uniaxial_loop_uncached = njit(_uniaxial_loop.py_func)

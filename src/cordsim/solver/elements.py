@@ -372,3 +372,9 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
         _finish(force, dtv, work, stored_a, hourglass, rate_max, strain_max, ge, fnew, ve,
                 dt_prev, old_dot, w * V0[ge], hg, _effective_rate(L),
                 _principal_strain(F), dt_e)
+
+
+#: the same kernels without the disk cache, for laws whose parameter type is not the package's
+#: (cordsim.materials.dispatch.cacheable: such a type would make the cache index unreadable)
+full_cycle_uncached = njit(nogil=True)(full_cycle.py_func)
+reduced_cycle_uncached = njit(nogil=True)(reduced_cycle.py_func)

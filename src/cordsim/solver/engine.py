@@ -21,11 +21,12 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from cordsim.materials.dispatch import register
+from cordsim.materials.dispatch import cacheable, register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
 from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
-                                     new_element_arrays, reduced_cycle)
+                                     full_cycle_uncached, new_element_arrays, reduced_cycle,
+                                     reduced_cycle_uncached)
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.model import MeshLike, NodalBC, PartSpec, check_engine_controls
 
@@ -166,12 +167,13 @@ class Engine:
     def _part_slice(self, p: PartData, first: int, last: int, dt_mat: float,
                     dt_prev: float) -> None:
         m = p.spec.material
+        cached = cacheable(m.params)
         if p.spec.formulation == "full":
-            full_cycle(m.params, p.state, p.controls, p.elems, first, last,
+            (full_cycle if cached else full_cycle_uncached)(m.params, p.state, p.controls, p.elems, first, last,
                        self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
                        hex8.GAUSS_XI, hex8.MODES, hex8.FACES, self.out)
         else:
-            reduced_cycle(m.params, p.state, p.controls, p.elems, first, last,
+            (reduced_cycle if cached else reduced_cycle_uncached)(m.params, p.state, p.controls, p.elems, first, last,
                           self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
                           self.B, self.V0, self.gamma, self.hg_stiffness, hex8.FACES, self.out)
 
