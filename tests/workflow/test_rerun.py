@@ -31,10 +31,15 @@ INDENTATION = {"indentation_run": 2, "fig6": 1, "indentation_convergence": 1,
                "indentation_runs_table": 1}
 # The studies' impact runs (smoke: pellet I in the default reading): 2 finer meshes of the GCI
 # triplet (its coarse member is the validation run), 3 velocities, pia 0.2 / 0.27 mm (0.13 mm is
-# the validation run; smoke has no 0 mm model) and the linear elastic pia: 8 runs; then their
-# tables and figures
-STUDY_RUNS = {"mesh": 2, "velocity": 3, "pia_ogden": 2, "pia_linear": 1}
+# the validation run), the bare cord (0 mm: no pia material) and the linear elastic pia: 9 runs;
+# then their tables and figures
+STUDY_RUNS = {"mesh": 2, "velocity": 3, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
 STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_reproduction": 1}
+# The gap stage (smoke: impact pellets I and II, one candidate, two blind cases): its library and
+# virtual experiments read the cord and pia materials and the impact section, never indentation
+# (smoke has no indentation case)
+GAP = {"gap_library_run": 22, "gap_virtual": 2, "gap_emulator_check": 1, "gap_diagnose_blind": 2,
+       "gap_blind_summary": 1, "gap_paper": 1}
 
 
 def runs(*groups):
@@ -49,14 +54,14 @@ def runs(*groups):
             {"materials": {"cord": {"mu_Pa": 210.0}}},
             {"single_element_cord": 2, "virtual_cord_curves": 1, "fit_material": 1, "fig4": 1,
              "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **STUDIES,
-             **runs(*STUDY_RUNS), **REPORT},
+             **runs(*STUDY_RUNS), **GAP, **REPORT},
         ),
         (  # a pia material value: both cases, the pia fit and every study run with an Ogden pia
-            # -- never the linear elastic pia run
+            # -- never the linear elastic pia run nor the bare cord
             {"materials": {"pia": {"alpha": 12.0}}},
             {"single_element_pia": 1, "virtual_pia_curves": 1, "fit_material": 1, "fig5": 1,
              "table1": 1, "materials_reproduction": 1, **IMPACT, **INDENTATION, **STUDIES,
-             **runs("mesh", "velocity", "pia_ogden"), **REPORT},
+             **runs("mesh", "velocity", "pia_ogden"), **GAP, **REPORT},
         ),
         (  # the linear elastic pia's modulus: its one run, the pia table, Fig. 10, the rows
             {"materials": {"pia_linear": {"E_Pa": 40.0e+6}}},
@@ -66,9 +71,9 @@ def runs(*groups):
         (  # the pellet velocity: the impact case and the studies at the reported velocity --
             # never the velocity study (the paper's table gives its velocities) or Figs 3, 11
             {"impact": {"velocity_m_s": 4.0}},
-            {**IMPACT, **runs("mesh", "pia_ogden", "pia_linear"),
+            {**IMPACT, **runs("mesh", "pia_ogden", "pia_bare", "pia_linear"),
              "study_richardson": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
-             **REPORT},
+             **GAP, **REPORT},
         ),
         (  # the GCI safety factor: the convergence table and the rows, no simulation
             {"studies": {"mesh_convergence": {"safety_factor": 1.5}}},

@@ -24,8 +24,9 @@ GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files
 GAP_LIBRARY_MESH = {ch: f"results/meshes/{GAP['library'][f'{ch}_mesh']}.npz"
                     for ch in ("impact", "indentation")}
 GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.pdf"]
-GAP_SIM = dict(impact=config["impact"], indentation=config["indentation"],
-               library=GAP["library"], materials=GAP_MATERIALS)
+# Each job gets the impact / indentation section only if one of its cases is of that channel
+# (None otherwise), so that a value of the other case never reruns it.
+GAP_SIM = dict(library=GAP["library"], materials=GAP_MATERIALS)
 
 if GAP["enabled"]:
     STAGE_TARGETS.extend([
@@ -48,6 +49,10 @@ rule gap_library_run:
         run=lambda w: w.run,
         case=lambda w: GAP_PLAN[w.run]["case"],
         point=lambda w: GAP_PLAN[w.run]["point"],
+        impact=lambda w: (config["impact"] if GAP_PLAN[w.run]["case"].startswith("impact_")
+                          else None),
+        indentation=lambda w: (config["indentation"]
+                               if GAP_PLAN[w.run]["case"].startswith("indentation_") else None),
         **GAP_SIM,
         solver_hash=SOLVER_HASH,
     wildcard_constraints:
@@ -104,6 +109,8 @@ rule gap_virtual:
         cases=GAP["cases"],
         nuisance=GAP["nuisance"],
         virtual=GAP["virtual"],
+        impact=config["impact"] if GAP["cases"]["impact_pellets"] else None,
+        indentation=config["indentation"] if GAP_HAS_INDENTATION else None,
         **GAP_SIM,
         solver_hash=SOLVER_HASH,
     wildcard_constraints:
