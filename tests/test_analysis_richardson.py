@@ -72,3 +72,10 @@ def test_iteration_is_needed_for_non_constant_ratio():
 def test_bad_input_is_named(h, phi, match):
     with pytest.raises(ValueError, match=match):
         gci(h, phi)
+
+
+def test_divergent_order_iteration_raises():
+    """An oscillatory triplet seen in the smoke study (refinement ratios 1.13 and 1.31): the
+    fixed-point iteration runs off to infinity; it must say so, not return p = inf."""
+    with pytest.raises(ValueError, match="diverged"):
+        observed_order((0.8611, 0.9729, 1.2708), (0.626617, 0.642416, 0.632570))

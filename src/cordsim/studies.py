@@ -228,12 +228,9 @@ def richardson_rows(runs: Mapping[str, xr.Dataset],
                    "max_mesh_difference": (max(phi) - min(phi)) / abs(phi[0]),
                    "paper_max_mesh_difference": paper_difference}
             try:
-                with np.errstate(over="ignore", divide="ignore"):  # divergence: handled below
-                    g = gci(h, phi, safety_factor)
-                if not (math.isfinite(g.p) and g.p > 0):
-                    # an oscillatory triplet can drive Celik's fixed point to p = inf, where
-                    # r^p overflows and every derived number is 0 or NaN
-                    raise ValueError(f"phi = {phi}: the observed order diverged (p = {g.p})")
+                # an oscillatory triplet can drive Celik's fixed point to p = inf: observed_order
+                # raises then, and the row says why
+                g = gci(h, phi, safety_factor)
             except ValueError as err:
                 out.update({k: np.nan for k in ("r21", "r32", "p", "phi_ext", "e_a21", "e_a32",
                                                 "e_ext21", "gci_fine21", "gci_32",

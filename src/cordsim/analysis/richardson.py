@@ -61,17 +61,22 @@ def observed_order(
     s = np.sign(e32 / e21)
     ln_ratio = np.log(abs(e32 / e21))
     p = abs(ln_ratio) / np.log(r21)
-    for it in range(1, max_iter + 1):
-        num, den = r21**p - s, r32**p - s
-        if num <= 0 or den <= 0:
-            raise ValueError(
-                f"observed order: q(p) undefined at p = {p} (r21^p - s = {num}, r32^p - s = {den});"
-                f" phi = {phi} do not follow a power law on h = {h}"
-            )
-        p_new = abs(ln_ratio + np.log(num / den)) / np.log(r21)
-        if abs(p_new - p) <= tol * max(1.0, abs(p_new)):
-            return float(p_new), it
-        p = p_new
+    # a diverging iteration overflows r^p on its way to inf: that is detected and raised below
+    with np.errstate(over="ignore", divide="ignore"):
+        for it in range(1, max_iter + 1):
+            num, den = r21**p - s, r32**p - s
+            if num <= 0 or den <= 0:
+                raise ValueError(
+                    f"observed order: q(p) undefined at p = {p} (r21^p - s = {num}, "
+                    f"r32^p - s = {den}); phi = {phi} do not follow a power law on h = {h}"
+                )
+            p_new = abs(ln_ratio + np.log(num / den)) / np.log(r21)
+            if not np.isfinite(p_new):
+                raise ValueError(f"observed order diverged (p = {p_new} after p = {p}): phi = {phi}"
+                                 f" do not follow a power law on h = {h}")
+            if abs(p_new - p) <= tol * max(1.0, abs(p_new)):
+                return float(p_new), it
+            p = p_new
     raise ValueError(f"observed order: no convergence in {max_iter} iterations (last p = {p})")
 
 
