@@ -33,8 +33,7 @@ def response(material, n=10):
     for a in np.concatenate([np.linspace(0.0, 0.5, n), np.linspace(0.5, 0.1, n)]):
         F = np.diag([1.0 - a, 1.0 + 0.7 * a, 1.0 + 0.3 * a])
         F[0, 1] = 0.5 * a
-        sigma = np.zeros(6)
-        c, w = material.kernel(material.params, state, 0, F, 1e-4, sigma)
+        sigma, c, w = material.kernel(material.params, state, 0, F, 1e-4)
         out.append(np.concatenate([sigma, [c, w]]))
     return np.array(out)
 

@@ -47,8 +47,8 @@ ELASTIC = {"cord": cord, "cord_lsdyna": lambda: cord(bulk_form="lsdyna"), "pia":
 def call(material, F, state=None, dt=1e-6):
     """(sigma as a symmetric 3x3, c, w) of one kernel call at point 0."""
     state = material.new_state(1) if state is None else state
-    sigma = np.zeros(6)
-    c, w = material.kernel(material.params, state, 0, np.ascontiguousarray(F, dtype=float), dt, sigma)
+    sigma, c, w = material.kernel(material.params, state, 0, np.ascontiguousarray(F, dtype=float),
+                                  dt)
     return voigt_to_matrix(sigma), c, w
 
 
@@ -351,7 +351,7 @@ def test_qlv_step_and_hold(reading, instantaneous, long_term):
         np.testing.assert_allclose(s, expected * s_el, rtol=1e-9, atol=1e-9 * abs(s_el).max())
     s_inf = call(visco, F, state, dt=np.inf)[0]
     np.testing.assert_allclose(s_inf, long_term * s_el, rtol=1e-12, atol=1e-12 * abs(s_el).max())
-    assert np.all(state.H == 0.0)
+    assert np.all(state.history[1:] == 0.0)  # the Prony histories (slot 0: previous stress)
 
 
 def test_dt_inf_relaxes_any_history_and_keeps_bulk():
@@ -421,7 +421,8 @@ def _driver(kernel, params, state, Fs, dt, out):
     """A stand-in for the solver: calls the kernel it receives as an argument."""
     c_max = 0.0
     for q in range(Fs.shape[0]):
-        c, _ = kernel(params, state, q, Fs[q], dt, out[q])
+        sigma, c, _ = kernel(params, state, q, Fs[q], dt)
+        out[q] = sigma
         c_max = max(c_max, c)
     return c_max
 
@@ -472,8 +473,8 @@ def test_material_attributes():
     assert material.name == "ogden" and material.reading == "overstress"
     assert material.density == 1040.0
     state = material.new_state(7)
-    assert state.S_dev_prev.shape == (7, 6) and state.H.shape == (7, 3, 6)
-    assert not state.H.any() and not state.S_dev_prev.any()
+    assert state.history.shape == (4, 6, 7)  # previous stress + 3 Prony terms, 6, points
+    assert not state.history.any()
     assert pia_linear().new_state(3) == ()
 
 

@@ -36,8 +36,7 @@ def run(material, Fs, dt=DT):
     state = material.new_state(1)
     out, cs, ws = [], [], []
     for F in Fs:
-        sigma = np.zeros(6)
-        c, w = material.kernel(material.params, state, 0, np.asarray(F, dtype=float), dt, sigma)
+        sigma, c, w = material.kernel(material.params, state, 0, np.asarray(F, dtype=float), dt)
         out.append(sigma)
         cs.append(c)
         ws.append(w)
@@ -148,14 +147,12 @@ def test_damage_wave_speed_bounds_the_unloading_tangent():
         taus = []
         for l in (lam * (1 - delta), lam * (1 + delta)):
             state = material.new_state(1)
-            sigma = np.zeros(6)
             for F in history + [np.diag([l, 1.0, 1.0])]:
-                c, _ = material.kernel(material.params, state, 0, F, np.inf, sigma)
+                sigma, c, _ = material.kernel(material.params, state, 0, F, np.inf)
             taus.append(sigma[0] * l)  # tau = J sigma, J = l
-        sigma = np.zeros(6)
         state = material.new_state(1)
         for F in history + [np.diag([lam, 1.0, 1.0])]:
-            c, _ = material.kernel(material.params, state, 0, F, np.inf, sigma)
+            sigma, c, _ = material.kernel(material.params, state, 0, F, np.inf)
         tangent = (taus[1] - taus[0]) / (math.log1p(delta) - math.log1p(-delta)) - sigma[0] * lam
         return tangent, 1040.0 * c**2
 
@@ -231,18 +228,17 @@ def test_drainage_relaxes_a_volume_step_from_undrained_to_drained_exponentially(
     f = K_d / K
     F = 0.99 ** (1.0 / 3.0) * np.eye(3)
     dt0, dt = 1e-5, 2e-4
-    state, sigma = mat.new_state(1), np.zeros(6)
-    mat.kernel(mat.params, state, 0, F, dt0, sigma)
-    ref = np.zeros(6)
-    base.kernel(base.params, base.new_state(1), 0, F, dt0, ref)
+    state = mat.new_state(1)
+    sigma = np.array(mat.kernel(mat.params, state, 0, F, dt0)[0])
+    ref = np.array(base.kernel(base.params, base.new_state(1), 0, F, dt0)[0])
     p_u = -ref[:3].mean()
     h0 = -math.expm1(-dt0 / tau) * tau / dt0
     assert -sigma[:3].mean() == pytest.approx(p_u * (f + (1 - f) * h0), rel=1e-10)
     for n in range(1, 40):
-        mat.kernel(mat.params, state, 0, F, dt, sigma)
+        sigma = np.array(mat.kernel(mat.params, state, 0, F, dt)[0])
         expected = p_u * (f + (1.0 - f) * h0 * math.exp(-n * dt / tau))
         assert -sigma[:3].mean() == pytest.approx(expected, rel=1e-10), n
-    mat.kernel(mat.params, state, 0, F, np.inf, sigma)
+    sigma = np.array(mat.kernel(mat.params, state, 0, F, np.inf)[0])
     assert -sigma[:3].mean() == pytest.approx(f * p_u, rel=1e-10)
     assert f == pytest.approx(0.006004, rel=1e-4) and tau == pytest.approx(2.975e-3, rel=1e-3)
 

@@ -105,11 +105,9 @@ class _PressureParams(NamedTuple):
 
 
 @njit
-def _pressure_kernel(p, state, q, F, dt, sigma):
+def _pressure_kernel(p, state, q, F, dt):
     """Test double: Cauchy stress -p0 I whatever F (not a material law; checks the element)."""
-    sigma[:3] = -p.p0
-    sigma[3:] = 0.0
-    return 1.0, 0.0
+    return (-p.p0, -p.p0, -p.p0, 0.0, 0.0, 0.0), 1.0, 0.0
 
 
 @dataclass(frozen=True)

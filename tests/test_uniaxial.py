@@ -46,10 +46,9 @@ def test_closed_form_is_eq1_at_unit_jacobian():
     (the pressure cancels in the difference); round-off tolerance."""
     material = ogden()
     lam = np.array([0.5, 0.8, 0.99, 1.01, 1.3])
-    sigma = np.zeros(6)
     for l, P in zip(lam, uniaxial_response_incompressible_ogden(209.0, 7.52, lam)):
-        material.kernel(material.params, material.new_state(1), 0,
-                        np.diag([l, l**-0.5, l**-0.5]), 1.0, sigma)
+        sigma, _, _ = material.kernel(material.params, material.new_state(1), 0,
+                                      np.diag([l, l**-0.5, l**-0.5]), 1.0)
         assert sigma[0] - sigma[1] == pytest.approx(l * P, rel=1e-9)
 
 
@@ -58,10 +57,9 @@ def test_lateral_stress_vanishes():
     the iteration's round-off (bulk modulus x 1e-13 in lt), far below 1e-9 of the axial stress."""
     material = ogden(nu=0.499)
     ds = uniaxial_response(material, 2.83, -0.5, n_steps=50)
-    sigma = np.zeros(6)
     for lam, lat, true in zip(ds.stretch.values, ds.lateral_stretch.values, ds.true_stress.values):
         F = np.diag([lam, lat, lat])
-        material.kernel(material.params, material.new_state(1), 0, F, 1.0, sigma)
+        sigma, _, _ = material.kernel(material.params, material.new_state(1), 0, F, 1.0)
         assert sigma[0] == pytest.approx(true, rel=1e-12, abs=1e-12)
         assert abs(sigma[1]) < 1e-9 * abs(ds.true_stress.values).max()
         assert sigma[2] == pytest.approx(sigma[1], abs=1e-9 * abs(ds.true_stress.values).max())

@@ -42,7 +42,7 @@ class Material:
     _new_state: Callable[[int], NamedTuple]
 
     def new_state(self, n_points: int) -> NamedTuple:
-        """Zero-initialised state, one row per integration point."""
+        """Zero-initialised state for ``n_points`` integration points (the last index)."""
         return self._new_state(n_points)
 
 

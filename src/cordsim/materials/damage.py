@@ -71,11 +71,11 @@ def kirchhoff_square_trace(F, S) -> float:
 
 @njit(cache=True, inline="always")
 def soften(p, W_max, q, F, S_iso, m, w_iso, shear_factor):
-    """Apply the softening at point ``q``: updates ``W_max[q, 0]`` and returns (eta S_iso,
+    """Apply the softening at point ``q``: updates ``W_max[0, q]`` and returns (eta S_iso,
     acoustic modulus bound, recoverable isochoric energy). ``shear_factor`` is the instantaneous
     viscoelastic factor that scales the isochoric tangent (1 for an elastic base law)."""
-    w_max = max(W_max[q, 0], w_iso)
-    W_max[q, 0] = w_max
+    w_max = max(W_max[0, q], w_iso)
+    W_max[0, q] = w_max
     c = p.energy_scale + p.beta * w_max
     y = (w_max - w_iso) / c
     eta = 1.0 - p.softening * math.erf(y)

@@ -1,5 +1,5 @@
-"""Compile-time dispatch from a law's parameter type to its point kernel, so that the loops over
-points (the solver's element kernels, the uniaxial driver) are cached on disk.
+"""Compile-time dispatch from a law's parameter type to its point kernel, and the loop over a
+block of points through which the solver calls every law.
 
 A jitted function that takes a kernel as an argument is typed by that dispatcher object, on
 which Numba (0.68) cannot key its disk cache: every process compiled the element kernels anew,
@@ -8,6 +8,15 @@ Numba resolves it while typing to the kernel :func:`register`-ed for that parame
 (:func:`cordsim.materials.build` registers every material it builds) and inlines the call, so
 the loops' signatures hold data types only and are cached. A parameter type belongs to one
 kernel: registering another for it raises, so a cached loop can never call the wrong law.
+
+:func:`update_block` evaluates the law at a block of points whose deformation gradients are
+given as a structure of arrays; it is the only way the element kernels reach a law. Its loop
+body is the whole law inlined (:data:`cordsim.materials.jit.point`), F enters as a nested tuple
+of values and the results leave as whole component rows, so LLVM turns the loop into SIMD code
+across points for laws written without libm calls and data-dependent loops (the Ogden and QLV
+laws; docs/performance.md). Each point's result is the same whether it ran in a vector lane or
+in the scalar remainder (no fast-math, no contraction), so results do not depend on how the
+points are blocked or threaded.
 
 The cache index of a loop lists every signature it was compiled for, and each process that loads
 it unpickles them all: a parameter type defined outside the package (a test's or a user's own
@@ -21,9 +30,18 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numba
+import numpy as np
+from numba import njit
 from numba.extending import overload
 
+from cordsim.materials.jit import block
+
 _KERNELS: dict = {}
+_CACHEABLE: dict = {}
+
+#: rows of the ``out`` array of :func:`update_block`: Cauchy stress (Voigt), sound speed, energy
+OUT_SIGMA, OUT_C, OUT_W = slice(0, 6), 6, 7
+N_OUT = 8
 
 
 def register(params: NamedTuple, kernel: Callable) -> None:
@@ -33,6 +51,7 @@ def register(params: NamedTuple, kernel: Callable) -> None:
     if known is not kernel:
         raise ValueError(f"parameter type {key} is already bound to {known.__name__}; a law "
                          f"needs its own parameter type to bind {kernel.__name__}")
+    _CACHEABLE[key] = cacheable(params)
 
 
 def cacheable(params: NamedTuple) -> bool:
@@ -41,18 +60,57 @@ def cacheable(params: NamedTuple) -> bool:
     return type(params).__module__.startswith("cordsim.")
 
 
-def point_update(p, state, q, F, dt, sigma):
+def point_update(p, state, q, F, dt):
     """The contract kernel registered for the type of ``p`` (docs/architecture.md); for jitted
     code only. From Python, call the material's ``kernel`` directly."""
     raise TypeError("point_update is resolved while compiling; call Material.kernel instead")
 
 
 @overload(point_update, inline="always")
-def _point_update(p, state, q, F, dt, sigma):
+def _point_update(p, state, q, F, dt):
     kernel = _KERNELS.get(p)
     if kernel is None:
         raise numba.errors.TypingError(f"no kernel registered for parameters of type {p}")
 
-    def impl(p, state, q, F, dt, sigma):
-        return kernel(p, state, q, F, dt, sigma)
+    def impl(p, state, q, F, dt):
+        return kernel(p, state, q, F, dt)
+    return impl
+
+
+@block
+def _block_loop(p, state, first, n, Fs, dt, out):
+    """Points ``first .. first + n - 1`` of ``state``; point j of the block has the deformation
+    gradient ``Fs[:, :, j]`` and writes column j of ``out`` (rows :data:`N_OUT`). The point index
+    is unsigned so that its address arithmetic is affine (no negative-index wrap-around), which
+    LLVM's vectoriser needs to bound the accesses."""
+    base = np.uint64(first)
+    for j in range(n):
+        F = ((Fs[0, 0, j], Fs[0, 1, j], Fs[0, 2, j]),
+             (Fs[1, 0, j], Fs[1, 1, j], Fs[1, 2, j]),
+             (Fs[2, 0, j], Fs[2, 1, j], Fs[2, 2, j]))
+        sigma, c, w = point_update(p, state, base + np.uint64(j), F, dt)
+        out[0, j], out[1, j], out[2, j] = sigma[0], sigma[1], sigma[2]
+        out[3, j], out[4, j], out[5, j] = sigma[3], sigma[4], sigma[5]
+        out[6, j] = c
+        out[7, j] = w
+
+
+_block_loop_uncached = njit(_nrt=False, error_model="numpy")(_block_loop.py_func)
+
+
+def update_block(p, state, first, n, Fs, dt, out):
+    """The law registered for the type of ``p`` at ``n`` consecutive points from ``first``:
+    ``Fs`` (3, 3, >= n) deformation gradients, ``out`` (:data:`N_OUT`, >= n) results; for jitted
+    code only (the cached or the uncached loop, by :func:`cacheable`)."""
+    raise TypeError("update_block is resolved while compiling")
+
+
+@overload(update_block)
+def _update_block(p, state, first, n, Fs, dt, out):
+    if p not in _KERNELS:
+        raise numba.errors.TypingError(f"no kernel registered for parameters of type {p}")
+    loop = _block_loop if _CACHEABLE[p] else _block_loop_uncached
+
+    def impl(p, state, first, n, Fs, dt, out):
+        loop(p, state, first, n, Fs, dt, out)
     return impl

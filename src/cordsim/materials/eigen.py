@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import math
 
+from cordsim.materials import vecmath
 from cordsim.materials.jit import point
 
 
 Vec3 = tuple[float, float, float]
 Voigt = tuple[float, float, float, float, float, float]
 
-_TWO_PI_3 = 2.0 * math.pi / 3.0
+_SQRT3 = math.sqrt(3.0)
 
 
 @point
@@ -30,16 +31,18 @@ def eigvals_sym3(a: Voigt) -> Vec3:
     b00, b11, b22 = a00 - q, a11 - q, a22 - q
     off = a01 * a01 + a12 * a12 + a02 * a02
     p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * off) / 6.0)
-    if p == 0.0:
+    if p == 0.0:  # a multiple of I (a select once vectorised: the general branch gives NaN)
         return q, q, q
-    b00, b11, b22 = b00 / p, b11 / p, b22 / p
-    b01, b12, b02 = a01 / p, a12 / p, a02 / p
+    r = 1.0 / p
+    b00, b11, b22 = b00 * r, b11 * r, b22 * r
+    b01, b12, b02 = a01 * r, a12 * r, a02 * r
     half_det = 0.5 * (
         b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) + b02 * (b01 * b12 - b11 * b02)
     )
     half_det = min(1.0, max(-1.0, half_det))
-    phi = math.acos(half_det) / 3.0
-    largest = q + 2.0 * p * math.cos(phi)
-    smallest = q + 2.0 * p * math.cos(phi + _TWO_PI_3)
+    cos_phi, sin_phi = vecmath.cos_sin(vecmath.acos(half_det) / 3.0)
+    largest = q + 2.0 * p * cos_phi
+    # cos(phi + 2 pi / 3) = -cos(phi) / 2 - sin(phi) sqrt(3) / 2
+    smallest = q - p * (cos_phi + _SQRT3 * sin_phi)
     middle = 3.0 * q - largest - smallest
     return smallest, middle, largest

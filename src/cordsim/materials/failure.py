@@ -54,11 +54,11 @@ def stress_scale(p, kappa: float) -> float:
 
 @njit(cache=True, inline="always")
 def degrade(p, kappa, q, F, S_iso, S_vol, w_vol, w_iso):
-    """Apply the tearing at point ``q``: updates ``kappa[q, 0]`` and returns the scaled
+    """Apply the tearing at point ``q``: updates ``kappa[0, q]`` and returns the scaled
     (S_iso, S_vol, w_vol, w_iso)."""
     strain = math.sqrt(eigvals_sym3(right_cauchy_green(F))[2]) - 1.0
-    k = max(kappa[q, 0], strain)
-    kappa[q, 0] = k
+    k = max(kappa[0, q], strain)
+    kappa[0, q] = k
     s = stress_scale(p, k)
     v = s if S_vol[0] + S_vol[1] + S_vol[2] > 0.0 else 1.0
     return ((s * S_iso[0], s * S_iso[1], s * S_iso[2], s * S_iso[3], s * S_iso[4], s * S_iso[5]),

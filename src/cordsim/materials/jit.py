@@ -1,17 +1,37 @@
-"""Compile options of the point-level functions: the laws' kernels and their helpers, which run
-once per integration point every cycle.
+"""Compile options of the point-level functions (the laws' kernels and their helpers, which run
+once per integration point every cycle) and of the loops over a block of points that call them.
 
-``point`` compiles without Numba's reference-counting runtime (NRT). These functions never
-allocate; with NRT on, every array view or array pulled out of a parameter or state tuple costs
-an atomic incref/decref call pair, which measured 55 of the 130 ns of a QLV update
-(docs/performance.md). ``_nrt`` is a Numba compile option (numba.core.options), pinned with Numba
-in environment.lock; a function compiled this way cannot create arrays, which keeps the laws
-honest about allocation.
+``point``: no reference-counting runtime (NRT), the NumPy error model, and inlined into the
+caller while Numba compiles it. These functions never allocate; with NRT on, every array view
+or array pulled out of a parameter or state tuple costs an atomic incref/decref call pair (55 of
+the 130 ns of a QLV update, docs/performance.md), and a function compiled this way cannot create
+arrays, which keeps the laws honest about allocation. Under the Python error model every
+division tests its divisor and may raise ZeroDivisionError: that branch keeps a loop over points
+scalar, and the laws already flag a bad point by NaN (division by zero gives inf/NaN here).
+Inlining makes the whole law one straight-line body inside the block loop, which LLVM can
+vectorise across points; a ``point`` function called from ordinary jitted code is compiled with
+that caller's options, so the element kernels reach the laws only through :data:`block` loops.
+
+``block``: a loop over the points of a block (structure-of-arrays inputs and outputs), with the
+options of ``point`` but compiled on its own. LLVM vectorises such a loop only after proving at
+run time that its arrays do not overlap; every component row of a state array is a separate
+stream, so a law with Prony histories needs a few hundred address comparisons per block, above
+LLVM's default limit (8), which would leave the loop scalar. The limit is raised here, for this
+process, before anything is compiled (the comparisons run once per block of ~100 points, not per
+point). ``_nrt`` is a Numba compile option (numba.core.options), pinned with Numba in
+environment.lock.
 """
 
 from __future__ import annotations
 
+import llvmlite.binding as llvm
 from numba import njit
 
-#: decorator for point-level law functions: cached, no reference counting
-point = njit(cache=True, _nrt=False)
+llvm.set_option("cordsim", "-runtime-memory-check-threshold=4096")
+llvm.set_option("cordsim", "-vectorize-memory-check-threshold=4096")
+
+#: decorator for point-level law functions: cached, no reference counting, inlined
+point = njit(cache=True, _nrt=False, error_model="numpy", forceinline=True)
+
+#: decorator for loops over a block of points that call ``point`` functions
+block = njit(cache=True, _nrt=False, error_model="numpy")

@@ -50,7 +50,8 @@ def pk2_split(p, F, shear_factor):
     # dev(E) = C/2 - (1/2 + tr E / 3) I; w_iso = G dev(E) : dev(E) (shear slots twice)
     d = (0.5 * C[0] - 0.5 - tr_E / 3.0, 0.5 * C[1] - 0.5 - tr_E / 3.0, 0.5 * C[2] - 0.5 - tr_E / 3.0,
          0.5 * C[3], 0.5 * C[4], 0.5 * C[5])
-    w_iso = p.G * (d[0] ** 2 + d[1] ** 2 + d[2] ** 2 + 2.0 * (d[3] ** 2 + d[4] ** 2 + d[5] ** 2))
+    w_iso = p.G * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+                   + 2.0 * (d[3] * d[3] + d[4] * d[4] + d[5] * d[5]))
     S_iso = (2.0 * p.G * d[0], 2.0 * p.G * d[1], 2.0 * p.G * d[2],
              2.0 * p.G * d[3], 2.0 * p.G * d[4], 2.0 * p.G * d[5])
     p_vol = p.K * tr_E
@@ -65,12 +66,12 @@ def pk2_split(p, F, shear_factor):
 
 
 @point
-def kernel(p, state, q, F, dt, sigma):
+def kernel(p, state, q, F, dt):
     """Contract kernel (docs/architecture.md), elastic: ``p`` is LinearElasticParams, ``state`` unused."""
-    return elastic_update(p, F, sigma, pk2_split(p, F, 1.0))
+    return elastic_update(p, F, pk2_split(p, F, 1.0))
 
 
 @point
-def kernel_qlv(p, state, q, F, dt, sigma):
+def kernel_qlv(p, state, q, F, dt):
     """Contract kernel wrapped in QLV: ``p`` is a QLVParams around LinearElasticParams."""
-    return qlv_update(p, state, q, F, dt, sigma, pk2_split(p.elastic, F, p.shear_factor))
+    return qlv_update(p, state, q, F, dt, pk2_split(p.elastic, F, p.shear_factor))

@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numpy as np
 
+from cordsim.materials import vecmath
 from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.jit import point
 from cordsim.materials.kernel import elastic_update
@@ -28,11 +28,12 @@ from cordsim.materials.viscoelastic import qlv_update
 
 
 class OgdenParams(NamedTuple):
-    """Kernel parameters (SI): Ogden terms ``mu`` and ``alpha`` (n_terms,), bulk modulus K,
-    reference density, and the bulk form (``lsdyna_bulk``: K (J-1-ln J) instead of K/2 (J-1)^2)."""
+    """Kernel parameters (SI): Ogden terms ``mu`` and ``alpha`` (tuples, one entry per term, so
+    the loop over terms unrolls at compile time), bulk modulus K, reference density, and the bulk
+    form (``lsdyna_bulk``: K (J-1-ln J) instead of K/2 (J-1)^2)."""
 
-    mu: np.ndarray
-    alpha: np.ndarray
+    mu: tuple[float, ...]
+    alpha: tuple[float, ...]
     K: float
     density: float
     lsdyna_bulk: bool
@@ -41,14 +42,14 @@ class OgdenParams(NamedTuple):
 def make_params(spec: OgdenSpec) -> OgdenParams:
     """Kernel parameters from the validated spec (K from mu0 = mu alpha / 2 and nu, Eq. 1)."""
     mu0 = spec.mu * spec.alpha / 2.0
-    return OgdenParams(mu=np.array([spec.mu]), alpha=np.array([spec.alpha]),
+    return OgdenParams(mu=(float(spec.mu),), alpha=(float(spec.alpha),),
                        K=bulk_from_shear(mu0, spec.nu), density=spec.density,
                        lsdyna_bulk=spec.bulk_form == "lsdyna")
 
 
 def small_strain_moduli(p: OgdenParams) -> tuple[float, float]:
     """(K, mu0) for the initial wave speed."""
-    return p.K, float(np.sum(p.mu * p.alpha)) / 2.0
+    return p.K, sum(m * a for m, a in zip(p.mu, p.alpha)) / 2.0
 
 
 @point
@@ -58,14 +59,14 @@ def _power_divided_difference(c_i, g_i, delta, beta):
     beta g_i / c_i = g'(c_i) at delta = 0 (repeated eigenvalue)."""
     if delta == 0.0:
         return beta * g_i / c_i
-    return g_i * math.expm1(beta * math.log1p(delta / c_i)) / delta
+    return g_i * vecmath.expm1(beta * vecmath.log1p(delta / c_i)) / delta
 
 
 @point
 def _exp_from_expm1(e, x):
     """exp(x) given e = expm1(x): e + 1 is exact to 2 ulp while e > -1/2; below, where e + 1
     would keep only the digits of 1 + e (l*^a of a strongly compressed direction), exp anew."""
-    return e + 1.0 if e > -0.5 else math.exp(x)
+    return e + 1.0 if e > -0.5 else vecmath.exp(x)
 
 
 @point
@@ -101,7 +102,7 @@ def pk2_split(p, F, shear_factor):
     # ln l*_k^2 = ln c_k - (1/3) sum_j ln c_j: J of the isochoric part from the same eigenvalues
     # makes sum_k ln l*_k = 0 hold to round-off, and expm1 keeps e_k accurate, so w and tau stay
     # accurate at small strain where l*^a - 1/3 sum l*^a cancels; the volumetric part uses det F
-    ln0, ln1, ln2 = math.log(c0), math.log(c1), math.log(c2)
+    ln0, ln1, ln2 = vecmath.log(c0), vecmath.log(c1), vecmath.log(c2)
     mean = (ln0 + ln1 + ln2) / 3.0
     b0, b1, b2 = ln0 - mean, ln1 - mean, ln2 - mean
     d01, d12, d02 = c1 - c0, c2 - c1, c2 - c0
@@ -109,9 +110,10 @@ def pk2_split(p, F, shear_factor):
     inv_sum = 0.0  # sum_p mu_p (1 + s_p / 3), the factor on -C^-1
     m0 = m1 = m2 = 0.0  # isochoric l_k^2 W_kk
     w_iso = 0.0
-    for t in range(p.mu.shape[0]):
+    for t in range(len(p.mu)):
         mu, half_a = p.mu[t], 0.5 * p.alpha[t]
-        e0, e1, e2 = math.expm1(half_a * b0), math.expm1(half_a * b1), math.expm1(half_a * b2)
+        e0, e1, e2 = (vecmath.expm1(half_a * b0), vecmath.expm1(half_a * b1),
+                      vecmath.expm1(half_a * b2))
         s = e0 + e1 + e2  # sum_k l*_k^a - 3
         beta = half_a - 1.0
         g0, g1 = _exp_from_expm1(e0, half_a * b0) / c0, _exp_from_expm1(e1, half_a * b1) / c1
@@ -129,9 +131,9 @@ def pk2_split(p, F, shear_factor):
         m2 += 2.0 * mu * half_a * (e2 + 1.0) / 3.0 + d - t2
         w_iso += mu / (2.0 * half_a) * s
     if p.lsdyna_bulk:
-        w_vol, J_p, m_vol = p.K * (J - 1.0 - math.log(J)), p.K * (J - 1.0), p.K
+        w_vol, J_p, m_vol = p.K * (J - 1.0 - vecmath.log(J)), p.K * (J - 1.0), p.K
     else:
-        w_vol, J_p, m_vol = 0.5 * p.K * (J - 1.0) ** 2, p.K * J * (J - 1.0), p.K * J * J
+        w_vol, J_p, m_vol = 0.5 * p.K * (J - 1.0) * (J - 1.0), p.K * J * (J - 1.0), p.K * J * J
     A = (C[0] - c0, C[1] - c0, C[2] - c0, C[3], C[4], C[5])
     A2 = sym_square(A)
     Ci = sym_inverse(C)
@@ -146,12 +148,12 @@ def pk2_split(p, F, shear_factor):
 
 
 @point
-def kernel(p, state, q, F, dt, sigma):
+def kernel(p, state, q, F, dt):
     """Contract kernel (docs/architecture.md), elastic: ``p`` is OgdenParams, ``state`` unused."""
-    return elastic_update(p, F, sigma, pk2_split(p, F, 1.0))
+    return elastic_update(p, F, pk2_split(p, F, 1.0))
 
 
 @point
-def kernel_qlv(p, state, q, F, dt, sigma):
+def kernel_qlv(p, state, q, F, dt):
     """Contract kernel wrapped in QLV: ``p`` is a QLVParams around OgdenParams."""
-    return qlv_update(p, state, q, F, dt, sigma, pk2_split(p.elastic, F, p.shear_factor))
+    return qlv_update(p, state, q, F, dt, pk2_split(p.elastic, F, p.shear_factor))

@@ -66,16 +66,16 @@ def make_params(spec: DrainageSpec, K: float, mu0: float) -> DrainageParams | No
 @njit(cache=True, inline="always")
 def _history(g, h, S_vol_prev, H_vol, q, s, S_new):
     """Advance the history of Voigt slot ``s`` at point ``q`` to ``S_new``; returns H."""
-    H = g * H_vol[q, s] + h * (S_new - S_vol_prev[q, s])
-    H_vol[q, s] = H
-    S_vol_prev[q, s] = S_new
+    H = g * H_vol[s, q] + h * (S_new - S_vol_prev[s, q])
+    H_vol[s, q] = H
+    S_vol_prev[s, q] = S_new
     return H
 
 
 @njit(cache=True, inline="always")
 def relax(p, S_vol_prev, H_vol, q, dt, S_vol, w_vol):
-    """Relax the volumetric PK2 stress at point ``q`` (updates ``S_vol_prev[q]`` and
-    ``H_vol[q]``); returns (relaxed S_vol, drained w_vol)."""
+    """Relax the volumetric PK2 stress at point ``q`` (updates column ``q`` of ``S_vol_prev``
+    and ``H_vol``); returns (relaxed S_vol, drained w_vol)."""
     g, h = prony_factors(p.beta, dt)
     f, u = p.drained_fraction, 1.0 - p.drained_fraction
     H = (_history(g, h, S_vol_prev, H_vol, q, 0, S_vol[0]),

@@ -15,7 +15,7 @@ import xarray as xr
 from numba import literal_unroll, njit
 from numba.extending import overload
 
-from cordsim.materials.dispatch import cacheable, point_update, register
+from cordsim.materials.dispatch import N_OUT, cacheable, register, update_block
 
 _MAX_ITER = 60
 
@@ -68,7 +68,8 @@ def uniaxial_response_incompressible_ogden(mu: float, alpha: float, stretch) -> 
 
 
 def _copy_row(state, src, dst):
-    """Copy row ``src`` of every state array onto row ``dst`` (implemented for njit below)."""
+    """Copy point ``src`` of every state array onto point ``dst`` (the last index; implemented
+    for njit below)."""
 
 
 @overload(_copy_row)
@@ -78,19 +79,20 @@ def _copy_row_impl(state, src, dst):
 
     def impl(state, src, dst):
         for arr in literal_unroll(state):
-            arr[dst] = arr[src]
+            arr[..., dst] = arr[..., src]
 
     return impl
 
 
 @njit(inline="always", cache=True)
-def _lateral_stress(p, state, F, lateral, dt, sigma):
-    """Lateral Cauchy stress at trial ``lateral`` from the committed state (row 0 -> row 1)."""
+def _lateral_stress(p, state, Fs, lateral, dt, out):
+    """Lateral Cauchy stress at trial ``lateral`` from the committed state (point 0 -> point
+    1); ``Fs`` (3, 3, 1) holds F, ``out`` the law's results."""
     _copy_row(state, 0, 1)
-    F[1, 1] = lateral
-    F[2, 2] = lateral
-    point_update(p, state, 1, F, dt, sigma)
-    return sigma[1]
+    Fs[1, 1, 0] = lateral
+    Fs[2, 2, 0] = lateral
+    update_block(p, state, 1, 1, Fs, dt, out)
+    return out[1, 0]
 
 
 @njit(cache=True)
@@ -100,24 +102,25 @@ def _uniaxial_loop(p, state, stretch, dt):
     n = stretch.shape[0]
     lateral = np.ones(n)
     axial = np.zeros(n)
-    F = np.eye(3)
-    sigma = np.zeros(6)
+    Fs = np.zeros((3, 3, 1))
+    Fs[0, 0, 0] = Fs[1, 1, 0] = Fs[2, 2, 0] = 1.0
+    out = np.zeros((N_OUT, 1))
     for k in range(1, n):
-        F[0, 0] = stretch[k]
+        Fs[0, 0, 0] = stretch[k]
         x0 = lateral[k - 1] * np.sqrt(stretch[k - 1] / stretch[k])
         x1 = x0 * (1.0 + 1e-7)
-        f0 = _lateral_stress(p, state, F, x0, dt, sigma)
-        f1 = _lateral_stress(p, state, F, x1, dt, sigma)
+        f0 = _lateral_stress(p, state, Fs, x0, dt, out)
+        f1 = _lateral_stress(p, state, Fs, x1, dt, out)
         for it in range(_MAX_ITER):
             if f1 == f0 or abs(x1 - x0) <= 1e-13 * x1:
                 break
             x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
-            f1 = _lateral_stress(p, state, F, x1, dt, sigma)
+            f1 = _lateral_stress(p, state, Fs, x1, dt, out)
         else:
             raise RuntimeError("uniaxial_response: lateral stretch did not converge")
         _copy_row(state, 1, 0)
         lateral[k] = x1
-        axial[k] = sigma[0]
+        axial[k] = out[0, 0]
     return lateral, axial
 
 

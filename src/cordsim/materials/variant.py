@@ -19,7 +19,7 @@ effect that is absent or at its off value has ``None`` parameters, and its step 
 at compile time (the ``@overload`` dispatch below): Numba compiles, and caches, one
 specialisation per combination in use, so an off part costs nothing and the result equals the
 base kernel's bit for bit (every step is inlined: a call layer costs ~1/3 of a law's time).
-Kernels are module-level ``@njit(cache=True)`` functions, one per law,
+Kernels are module-level ``point`` functions (:mod:`cordsim.materials.jit`), one per law,
 because Numba's disk cache never hits for closures over jitted functions.
 """
 
@@ -29,10 +29,11 @@ from collections.abc import Mapping
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, types
+from numba import types
 from numba.extending import overload
 
 from cordsim.materials import damage, failure, linear_elastic, ogden, poroviscous, viscoelastic
+from cordsim.materials.jit import point
 from cordsim.materials.params import ViscoelasticSpec
 from cordsim.materials.viscoelastic import QLVParams, qlv_update
 
@@ -48,13 +49,13 @@ class VariantParams(NamedTuple):
 
 
 class VariantState(NamedTuple):
-    """Per integration point: the QLV state (``S_dev_prev`` (n, 6), ``H`` (n, n_terms, 6)) and
-    the effects' state, each (n, width) with width 0 when the effect is off: ``W_max`` (n, 1)
-    maximum isochoric energy (J/m^3), ``kappa`` (n, 1) maximum principal strain seen,
-    ``S_vol_prev`` and ``H_vol`` (n, 6) the volumetric stress and its drainage history."""
+    """Per integration point: the QLV ``history`` (:class:`cordsim.materials.viscoelastic.QLVState`) and
+    the effects' state, each (width, n) with width 0 when the effect is off: ``W_max`` (1, n)
+    maximum isochoric energy (J/m^3), ``kappa`` (1, n) maximum principal strain seen,
+    ``S_vol_prev`` and ``H_vol`` (6, n) the volumetric stress and its drainage history (point
+    index last, as in every state array)."""
 
-    S_dev_prev: np.ndarray
-    H: np.ndarray
+    history: np.ndarray
     W_max: np.ndarray
     kappa: np.ndarray
     S_vol_prev: np.ndarray
@@ -110,26 +111,26 @@ def _drainage_impl(pv, state, q, dt, split):
     return impl
 
 
-@njit(cache=True, inline="always")
-def variant_update(p, state, q, F, dt, sigma, split):
-    """The variant contract kernel body around the law's PK2 ``split``; returns (c, w)."""
+@point
+def variant_update(p, state, q, F, dt, split):
+    """The variant contract kernel body around the law's PK2 ``split``; returns (sigma, c, w)."""
     split = _damage(p.damage, state, q, F, split, p.qlv.shear_factor)
     split = _failure(p.failure, state, q, F, split)
     split = _drainage(p.drainage, state, q, dt, split)
-    return qlv_update(p.qlv, state, q, F, dt, sigma, split)
+    return qlv_update(p.qlv, state, q, F, dt, split)
 
 
-@njit(cache=True)
-def ogden_kernel(p, state, q, F, dt, sigma):
+@point
+def ogden_kernel(p, state, q, F, dt):
     """Contract kernel: Ogden law with effects (``p`` is VariantParams around OgdenParams)."""
-    return variant_update(p, state, q, F, dt, sigma,
+    return variant_update(p, state, q, F, dt,
                           ogden.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
 
 
-@njit(cache=True)
-def linear_elastic_kernel(p, state, q, F, dt, sigma):
+@point
+def linear_elastic_kernel(p, state, q, F, dt):
     """Contract kernel: St. Venant-Kirchhoff with effects (VariantParams around its params)."""
-    return variant_update(p, state, q, F, dt, sigma,
+    return variant_update(p, state, q, F, dt,
                           linear_elastic.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
 
 
@@ -155,8 +156,7 @@ def make_params(elastic: NamedTuple, visco: ViscoelasticSpec | None, moduli: tup
 def new_state(p: VariantParams, n_points: int) -> VariantState:
     """Zero state (the reference configuration is stress-free and undamaged)."""
     def width(params: NamedTuple | None, n: int) -> np.ndarray:
-        return np.zeros((n_points, 0 if params is None else n))
-    return VariantState(S_dev_prev=np.zeros((n_points, 6)),
-                        H=np.zeros((n_points, p.qlv.G.shape[0], 6)),
+        return np.zeros((0 if params is None else n, n_points))
+    return VariantState(history=viscoelastic.new_history(n_points, len(p.qlv.G)),
                         W_max=width(p.damage, 1), kappa=width(p.failure, 1),
                         S_vol_prev=width(p.drainage, 6), H_vol=width(p.drainage, 6))

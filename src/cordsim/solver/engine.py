@@ -40,8 +40,7 @@ def shear_modulus(material) -> float:
     """Small-strain (instantaneous) shear modulus of any law, measured through its kernel."""
     F = np.eye(3)
     F[0, 1] = _PROBE_SHEAR
-    sigma = np.zeros(6)
-    material.kernel(material.params, material.new_state(1), 0, F, _PROBE_DT, sigma)
+    sigma, _, _ = material.kernel(material.params, material.new_state(1), 0, F, _PROBE_DT)
     return sigma[3] / _PROBE_SHEAR
 
 

@@ -1,0 +1,356 @@
+"""Vectorisable replacements for libm in the per-point law code: ``exp``, ``expm1``, ``log``,
+``log1p``, ``acos`` and ``cos_sin`` written in plain float64 arithmetic (+ - * and division,
+``math.sqrt``, comparisons folded into selects, and float/int bit reinterpretation for 2**n and
+the exponent/mantissa split), so that LLVM can inline them into a loop over a block of
+integration points and turn that loop into SSE2/AVX2/AVX-512 code; ``math.exp`` and friends
+compile to scalar libm calls, which keep such loops scalar (Numba's SVML path is not available
+here). Each function is a Cody-Waite range reduction followed by a polynomial whose coefficients
+are derived at import in exact rational arithmetic (Taylor series economised on the reduced
+interval by Chebyshev truncation, then rounded to float64). Measured against NumPy's libm
+(tests/test_vecmath.py): exp <= 2 ulp for |x| <= 708 (gradual underflow below), expm1 and
+log1p <= 3 ulp, log <= 2 ulp (subnormal inputs included), acos absolute error <= 2e-16*pi on
+[-1, 1], cos_sin absolute error <= 2 ulp of 1 for |x| <= 4; the measured maxima are 1 ulp
+(0.5 ulp of 1 for cos_sin). ``point`` compiles with the NumPy error model, so ``/`` is a bare
+IEEE division (the Python model's zero test and raise alone would keep a loop scalar). Without
+fast-math LLVM does not contract to FMA, so the vectorised and the scalar code give identical
+bits.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+
+from cordsim.materials.jit import point
+
+__all__ = ["exp", "expm1", "log", "log1p", "acos", "cos_sin"]
+
+
+# --------------------------------------------------------------------------------------------
+# bit reinterpretation (no conversion instructions: a register move, or nothing, once vectorised)
+
+
+@intrinsic
+def _f2i(typingctx, x):
+    """The int64 whose bits are those of the float64 ``x``."""
+    sig = types.int64(types.float64)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+
+    return sig, codegen
+
+
+@intrinsic
+def _i2f(typingctx, i):
+    """The float64 whose bits are those of the int64 ``i``."""
+    sig = types.float64(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return sig, codegen
+
+
+# --------------------------------------------------------------------------------------------
+# constants, derived once at import in exact rational arithmetic
+
+
+def _ln2() -> Fraction:
+    """ln 2 = 2 atanh(1/3), to about 1e-60."""
+    return 2 * sum(Fraction(1, (2 * k + 1) * 3 ** (2 * k + 1)) for k in range(64))
+
+
+def _atan_inv(n: int) -> Fraction:
+    return sum(Fraction((-1) ** k, (2 * k + 1) * n ** (2 * k + 1)) for k in range(48))
+
+
+def _pi() -> Fraction:
+    """pi by Machin's formula, to about 1e-60."""
+    return 16 * _atan_inv(5) - 4 * _atan_inv(239)
+
+
+def _split(v: Fraction, bits: int) -> tuple[float, float]:
+    """(hi, lo): hi is ``v`` rounded to ``bits`` significant bits, so that hi * n is exact
+    for |n| < 2**(53 - bits); lo = v - hi rounded to float64."""
+    e = math.frexp(float(v))[1]
+    hi = Fraction(round(v * 2 ** (bits - e)), 2 ** (bits - e))
+    return float(hi), float(v - hi)
+
+
+def _bits(v: float) -> int:
+    return int(np.array(v, dtype=np.float64).view(np.int64))
+
+
+def _polymul(p: list, q: list) -> list:
+    out = [Fraction(0)] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            out[i + j] += a * b
+    return out
+
+
+def _compose_linear(c: list, a0: Fraction, a1: Fraction) -> list:
+    """Coefficients of p(a0 + a1 u), given those of p."""
+    out = [Fraction(0)]
+    for ck in reversed(c):
+        out = _polymul(out, [a0, a1])
+        out[0] += ck
+    return out
+
+
+def _economise(c: list, lo: float, hi: float, deg: int) -> tuple[float, ...]:
+    """Chebyshev economisation, exact in rationals: expand the polynomial with coefficients
+    ``c`` (a Taylor series taken well past the needed degree) in Chebyshev polynomials on
+    [lo, hi], drop the terms above ``deg`` (a near-minimax approximation whose extra error is
+    at most the sum of the dropped coefficients) and return the monomial coefficients,
+    rounded to float64, lowest first."""
+    lo_, hi_ = Fraction(lo), Fraction(hi)
+    mid, half = (lo_ + hi_) / 2, (hi_ - lo_) / 2
+    pu = _compose_linear(c, mid, half)
+    n = len(pu) - 1
+    cheb_t = [[Fraction(1)], [Fraction(0), Fraction(1)]]
+    for k in range(2, n + 1):
+        t = [Fraction(0)] + [2 * v for v in cheb_t[k - 1]]
+        for i, v in enumerate(cheb_t[k - 2]):
+            t[i] -= v
+        cheb_t.append(t)
+    cheb = [Fraction(0)] * (n + 1)
+    rem = list(pu)
+    for k in range(n, -1, -1):
+        cheb[k] = rem[k] / cheb_t[k][k]
+        for i, v in enumerate(cheb_t[k]):
+            rem[i] -= cheb[k] * v
+    q = [Fraction(0)] * (deg + 1)
+    for k in range(deg + 1):
+        for i, v in enumerate(cheb_t[k]):
+            q[i] += cheb[k] * v
+    return tuple(float(v) for v in _compose_linear(q, -mid / half, 1 / half))
+
+
+_LN2 = _ln2()
+_PI = _pi()
+_fact = math.factorial
+
+#: 1.5 * 2**52: x + SHIFT rounds x to an integer held in the low mantissa bits
+_SHIFT = 6755399441055744.0
+_SHIFT_BITS = _bits(_SHIFT)
+_TWO52 = 4503599627370496.0
+_TWO52_BITS = _bits(_TWO52)
+_TWO54 = 18014398509481984.0
+_DBL_MIN = 2.2250738585072014e-308
+_INF = math.inf
+_NAN = math.nan
+
+_INVLN2 = float(1 / _LN2)
+_LN2_HI, _LN2_LO = _split(_LN2, 42)  # n * _LN2_HI exact for |n| < 2048
+_TWO_OVER_PI = float(2 / _PI)
+_PIO2_HI_CW, _PIO2_LO_CW = _split(_PI / 2, 33)  # n * hi exact for |n| < 2**20
+_PIO2_HI = float(_PI / 2)
+_PIO2_LO = float(_PI / 2 - Fraction(_PIO2_HI))
+_PI_HI = 2.0 * _PIO2_HI
+_PI_LO = 2.0 * _PIO2_LO
+#: bits of 1.0 minus bits of sqrt(1/2): adding it moves the exponent break to sqrt(1/2)
+_SQRTH_OFFSET = _bits(1.0) - _bits(math.sqrt(0.5))
+
+# expm1(r) = r + r^2 Q(r), |r| <= ln2/2 (+ rounding); degree 10: |dQ| < 2e-18
+_EXPM1_Q = _economise([Fraction(1, _fact(k)) for k in range(2, 22)], -0.35, 0.35, 10)
+# log(1+f) = 2 atanh(s) = 2s + s z R(z), s = f/(2+f), z = s^2 <= 0.02944; degree 6: |dR| < 4e-16
+# (weighted by z: < 1e-17 absolute in the 2 atanh(s)/s - 2 term)
+_LOG_R = _economise([Fraction(2, 2 * j + 1) for j in range(1, 22)], 0.0, 0.02944 * (1 + 1e-6), 6)
+# asin(s) = s + s z P(z), z = s^2 <= 1/4; degree 12: |dP| < 1.5e-17
+_ASIN_P = _economise(
+    [Fraction(_fact(2 * n), 4**n * _fact(n) ** 2 * (2 * n + 1)) for n in range(1, 38)],
+    0.0, 0.25, 12,
+)
+# sin r = r + r z S(z), cos r = 1 - z/2 + z^2 C(z), z = r^2 <= (pi/4)^2 (+ rounding); degree 5
+_SIN_S = _economise([Fraction((-1) ** k, _fact(2 * k + 1)) for k in range(1, 14)], 0.0, 0.6169, 5)
+_COS_C = _economise([Fraction((-1) ** k, _fact(2 * k)) for k in range(2, 15)], 0.0, 0.6169, 5)
+
+
+# --------------------------------------------------------------------------------------------
+# kernels
+
+
+@point
+def _expm1_tail(r):
+    """w = expm1(r) - r = r (r Q(r)) for |r| <= 0.35 (degree-12 polynomial in all)."""
+    c = _EXPM1_Q
+    q = c[0] + r * (c[1] + r * (c[2] + r * (c[3] + r * (c[4] + r * (
+        c[5] + r * (c[6] + r * (c[7] + r * (c[8] + r * (c[9] + r * c[10])))))))))
+    return r * (r * q)
+
+
+@point
+def _reduce_ln2(x):
+    """(n, r): x = n ln2 + r with n = round(x / ln2) as an int64, |r| <= 0.35 (x already
+    clamped to a few thousand). n comes from the shifter trick, no float-to-int conversion."""
+    kd = x * _INVLN2 + _SHIFT
+    n = kd - _SHIFT
+    ni = _f2i(kd) - _SHIFT_BITS
+    r = (x - n * _LN2_HI) - n * _LN2_LO
+    return ni, r
+
+
+@point
+def _pow2(n):
+    """2.0**n for integer n in [-1022, 1023]."""
+    return _i2f((n + 1023) << 52)
+
+
+@point
+def _split_sqrt2(x):
+    """(k, m) with x = 2**k m, m in [sqrt(1/2), sqrt(2)), for positive normal x; k as float."""
+    ix = _f2i(x)
+    e = ((ix + _SQRTH_OFFSET) >> 52) & 0x7FF
+    m = _i2f(ix - ((e - 1023) << 52))
+    k = (_i2f(e + _TWO52_BITS) - _TWO52) - 1023.0
+    return k, m
+
+
+@point
+def _log_kernel(f, k, c):
+    """k ln2 + log(1 + f) + c for f in [sqrt(1/2) - 1, sqrt(2) - 1], small correction c.
+    log(1+f) = f - (f^2/2 - s (f^2/2 + z R(z))) with s = f/(2+f), z = s^2: the leading f is
+    exact, so the error is well under 1 ulp also where log(1+f) ~ f."""
+    s = f / (2.0 + f)
+    z = s * s
+    c_ = _LOG_R
+    rr = z * (c_[0] + z * (c_[1] + z * (c_[2] + z * (c_[3] + z * (
+        c_[4] + z * (c_[5] + z * c_[6]))))))
+    hfsq = 0.5 * f * f
+    return k * _LN2_HI + (f - (hfsq - (s * (hfsq + rr) + (k * _LN2_LO + c))))
+
+
+# --------------------------------------------------------------------------------------------
+# public functions
+
+
+@point
+def exp(x):
+    """e**x. x = n ln2 + r (Cody-Waite, |r| <= ln2/2), e**r = 1 + expm1(r) (degree-12
+    polynomial), scaled by 2**n as two power-of-two factors so that the result overflows
+    to +inf above 709.78 and underflows gradually (one final rounding into the subnormals)
+    below -708.4, reaching 0.0 below -745.13. Relative error <= 2 ulp (measured ~1) for
+    |x| <= 708; NaN gives NaN."""
+    xc = 710.0 if x > 710.0 else x
+    xc = -746.0 if xc < -746.0 else xc
+    xc = xc if xc == xc else 0.0
+    ni, r = _reduce_ln2(xc)
+    p = 1.0 + (r + _expm1_tail(r))
+    n1 = (((ni + 2048) & 0xFFF) >> 1) - 1024  # floor(n/2) without a signed 64-bit shift
+    res = (p * _pow2(n1)) * _pow2(ni - n1)
+    return x if x != x else res
+
+
+@point
+def expm1(x):
+    """e**x - 1. Same reduction as :func:`exp`; with expm1(r) = r + w (polynomial w) and
+    s = 2**n the result is ((s - 1) + s r) + s w for n <= 53 (s - 1 and s r are exact, so
+    there is no cancellation error) and ((r + w - 2**-n) + 1) s above. Relative error
+    <= 3 ulp (measured ~1) over the whole range: x itself to round-off for tiny |x|
+    (subnormals included), -1 below -38, +inf above 709.78; NaN gives NaN, expm1(-0.0) = -0.0."""
+    xc = 710.0 if x > 710.0 else x
+    xc = -40.0 if xc < -40.0 else xc
+    xc = xc if xc == xc else 0.0
+    ni, r = _reduce_ln2(xc)
+    w = _expm1_tail(r)
+    s = _pow2(ni if ni < 53 else 53)
+    moderate = ((s - 1.0) + s * r) + s * w
+    nb = ni if ni > 54 else 54
+    t = _pow2(-(nb if nb < 100 else 100))
+    n1 = (nb & 0x7FF) >> 1
+    large = (((r + w) - t) + 1.0) * _pow2(n1) * _pow2(nb - n1)
+    res = moderate if ni <= 53 else large
+    return x if (x == 0.0) | (x != x) else res
+
+
+@point
+def log(x):
+    """Natural logarithm. x = 2**k m with m in [sqrt(1/2), sqrt(2)) taken from the bits
+    (subnormal x prescaled by 2**54), then log(m) = 2 atanh(s), s = (m-1)/(m+1), by an
+    odd polynomial of degree 15 in s. Relative error <= 2 ulp (measured ~1), also near x = 1
+    where log ~ x - 1. log(0) = -inf, log(x < 0) = NaN, log(inf) = inf, NaN gives NaN."""
+    tiny = x < _DBL_MIN
+    xs = x * _TWO54 if tiny else x
+    k, m = _split_sqrt2(xs)
+    k = k - 54.0 if tiny else k
+    res = _log_kernel(m - 1.0, k, 0.0)
+    res = res if x < _INF else x
+    res = -_INF if x == 0.0 else res
+    return _NAN if x < 0.0 else res
+
+
+@point
+def log1p(x):
+    """log(1 + x). u = 1 + x is split as in :func:`log`; where u's exponent is 0 the
+    polynomial takes f = x itself (exact), elsewhere f = m - 1 plus the rounding error of
+    1 + x divided by u. Relative error <= 3 ulp (measured ~1), x to round-off for tiny |x|.
+    log1p(-1) = -inf, log1p(x < -1) = NaN, log1p(inf) = inf, NaN gives NaN, -0.0 gives -0.0."""
+    u = 1.0 + x
+    c = (1.0 - (u - x)) if u > 2.0 else (x - (u - 1.0))
+    k, m = _split_sqrt2(u)
+    k0 = k == 0.0
+    f = x if k0 else m - 1.0
+    corr = 0.0 if k0 else c / u
+    res = _log_kernel(f, k, corr)
+    res = res if x < _INF else x
+    res = -_INF if x == -1.0 else res
+    res = _NAN if x < -1.0 else res
+    return x if x == 0.0 else res
+
+
+@point
+def acos(x):
+    """Arc cosine on [-1, 1]. |x| <= 1/2: pi/2 - asin(x); |x| > 1/2: the half-angle form
+    acos(|x|) = 2 asin(sqrt((1 - |x|)/2)) (exact argument, so accurate to a few ulp of the
+    result near x = 1) and pi minus that for x < 0; asin(s) = s + s z P(z), z = s^2 <= 1/4,
+    degree-12 P (degree 27 in s). Absolute error <= 2e-16*pi (measured: 1 ulp of the
+    result); acos(1) = 0, acos(-1) = pi, |x| > 1 or NaN gives NaN (callers clamp)."""
+    ax = abs(x)
+    small = ax <= 0.5
+    z = x * x if small else 0.5 - 0.5 * ax
+    s = x if small else math.sqrt(z)
+    c = _ASIN_P
+    p = c[0] + z * (c[1] + z * (c[2] + z * (c[3] + z * (c[4] + z * (c[5] + z * (
+        c[6] + z * (c[7] + z * (c[8] + z * (c[9] + z * (c[10] + z * (c[11] + z * c[12])))))))))))
+    a = s + s * (z * p)
+    pos = x > 0.0
+    base_hi = _PIO2_HI if small else (0.0 if pos else _PI_HI)
+    base_lo = _PIO2_LO if small else (0.0 if pos else _PI_LO)
+    mult = 1.0 if small else (-2.0 if pos else 2.0)
+    res = base_hi - (mult * a - base_lo)
+    return _NAN if ax > 1.0 else res
+
+
+@point
+def cos_sin(x):
+    """(cos x, sin x) for |x| <= 4 (the contract). x = n pi/2 + r (Cody-Waite with a
+    two-part pi/2 whose high part has 33 bits, |r| <= pi/4), degree-13 odd polynomial for
+    sin r and degree-14 even one for cos r, quadrant n mod 4 applied by selects. Absolute
+    error <= 2 ulp of 1 (measured 0.5). The reduction stays as accurate up to |x| = 1e6
+    (tested; n * hi is exact for |n| < 2**20); there is no large-argument reduction beyond.
+    sin(-0.0) = -0.0, inf or NaN gives NaN."""
+    kd = x * _TWO_OVER_PI + _SHIFT
+    n = kd - _SHIFT
+    q = _f2i(kd) & 3
+    r = (x - n * _PIO2_HI_CW) - n * _PIO2_LO_CW
+    z = r * r
+    cs_ = _SIN_S
+    cc_ = _COS_C
+    sp = cs_[0] + z * (cs_[1] + z * (cs_[2] + z * (cs_[3] + z * (cs_[4] + z * cs_[5]))))
+    cp = cc_[0] + z * (cc_[1] + z * (cc_[2] + z * (cc_[3] + z * (cc_[4] + z * cc_[5]))))
+    sn = r + r * (z * sp)
+    cs = 1.0 - (0.5 * z - z * (z * cp))
+    swap = (q & 1) != 0
+    c0 = sn if swap else cs
+    s0 = cs if swap else sn
+    cosv = -c0 if ((q + 1) & 2) != 0 else c0
+    sinv = -s0 if (q & 2) != 0 else s0
+    sinv = x if x == 0.0 else sinv
+    return cosv, sinv
