@@ -181,7 +181,10 @@ def test_laws_outside_the_package_stay_out_of_the_disk_cache():
     mesh = box_mesh((1e-3, 1e-3, 1e-3), (1, 1, 1))
     for formulation in ("full", "reduced"):
         Engine(mesh, {"box": PartSpec(_PressureMaterial(), formulation)}).element_pass(1e-6, 0.0)
+    from cordsim.materials import dispatch
+
     for cached, uncached in ((elements.full_cycle, elements.full_cycle_uncached),
-                             (elements.reduced_cycle, elements.reduced_cycle_uncached)):
+                             (elements.reduced_cycle, elements.reduced_cycle_uncached),
+                             (dispatch._block_loop, dispatch._block_loop_uncached)):
         assert not any("_PressureParams" in str(sig) for sig in cached.signatures)
         assert any("_PressureParams" in str(sig) for sig in uncached.signatures)
