@@ -130,13 +130,14 @@ def test_expm1_accuracy(rng):
     assert _max_ulps(_apply("expm1", x), np.expm1(x)) <= 3.0
 
 
-def test_expm1_tiny_returns_x(rng):
+@pytest.mark.parametrize("name, reference", [("expm1", np.expm1), ("log1p", np.log1p)])
+def test_tiny_argument_returns_x(rng, name, reference):
     x = _signed_logspace(rng, -300, -8)
-    assert _max_ulps(_apply("expm1", x), np.expm1(x)) <= 3.0
+    assert _max_ulps(_apply(name, x), reference(x)) <= 3.0
     x = _signed_logspace(rng, -300, -17, 10_000)  # x^2/2 below half an ulp of x
-    assert np.array_equal(_apply("expm1", x), x)
+    assert np.array_equal(_apply(name, x), x)
     sub = rng.uniform(-1e-308, 1e-308, 1000)  # subnormals and near
-    assert np.array_equal(_apply("expm1", sub), sub)
+    assert np.array_equal(_apply(name, sub), sub)
 
 
 def test_expm1_large_negative():
@@ -206,15 +207,6 @@ def test_log1p_accuracy(rng):
     ])
     x = x[x > -1.0]
     assert _max_ulps(_apply("log1p", x), np.log1p(x)) <= 3.0
-
-
-def test_log1p_tiny_returns_x(rng):
-    x = _signed_logspace(rng, -300, -8)
-    assert _max_ulps(_apply("log1p", x), np.log1p(x)) <= 3.0
-    x = _signed_logspace(rng, -300, -17, 10_000)  # x^2/2 below half an ulp of x
-    assert np.array_equal(_apply("log1p", x), x)
-    sub = rng.uniform(-1e-308, 1e-308, 1000)
-    assert np.array_equal(_apply("log1p", sub), sub)
 
 
 @pytest.mark.parametrize("x, expected", [

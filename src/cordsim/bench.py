@@ -2,7 +2,9 @@
 cycle, ``full`` and ``reduced``, cord material (Ogden + 3 Prony terms, paper Table 1), at the
 requested mesh sizes and thread counts: the rows of issue 9's table (kernel, whole cycle over
 kernel, bytes per element with all state, 2-thread speed-up), with peak RSS, the machine's load,
-machine and commit. Each figure is the best of ``--repeats`` timed runs.
+machine and commit. Each figure is the best of ``--repeats`` timed runs. The profile split: the
+same element pass with a do-nothing law (zero stress) gives the kinematics' CPU time, and the
+law's is the difference.
 
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
@@ -22,10 +24,14 @@ import subprocess
 import sys
 import time
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 
 from cordsim.io import write_json
+from cordsim.materials import Material, NoState
+from cordsim.materials.jit import point
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0,
         "viscoelastic": {"reading": "overstress", "prony": [{"G": 0.033, "beta_per_s": 2.0},
@@ -41,14 +47,29 @@ def _commit() -> str:
         return "unknown"
 
 
-def _engine(n_elements: int, formulation: str):
+class _NoLawParams(NamedTuple):
+    c: float
+
+
+@point
+def _no_law(p, state, q, F, dt):
+    """A do-nothing law: zero stress, a fixed sound speed (the element pass without the law)."""
+    return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), p.c, 0.0
+
+
+#: the do-nothing law as a material (cord density and small-strain wave speed)
+NO_LAW = Material("no_law", 1040.0, _NoLawParams(50.0), _no_law, 50.0, None, lambda n: NoState())
+
+
+def _engine(n_elements: int, formulation: str, material: Material | None = None):
     from cordsim.materials import build
     from cordsim.solver.boxmesh import box_mesh
     from cordsim.solver.engine import Engine
     from cordsim.solver.model import NodalBC, PartSpec
     n = max(1, round((n_elements / 4) ** (1 / 3)))
     mesh = box_mesh((2e-3 * n, 2e-3 * n, 16e-3 * n), (n, n, 4 * n))
-    eng = Engine(mesh, {"box": PartSpec(build(CORD), formulation)},
+    material = build(CORD) if material is None else material
+    eng = Engine(mesh, {"box": PartSpec(material, formulation)},
                  bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2)),
                       NodalBC(mesh.node_sets["zmax"], (2,), "velocity", lambda t: -1.0)])
     # start from a 1% axial compression: distinct principal stretches, as in a loaded model
@@ -92,9 +113,14 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
     kernel, kernel_cpu = _best_of(repeats, cycles,
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
     whole, _ = _best_of(repeats, cycles, eng.cycle)
+    bare = _engine(n_elements, formulation, NO_LAW)
+    bare.cycle()
+    _, kinematics_cpu = _best_of(repeats, cycles,
+                                 lambda: bare.element_pass(bare.dt_half, bare.dt_half))
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
+            "kinematics_cpu_ns_per_element_cycle": kinematics_cpu / ne * 1e9,
             "cycle_ns_per_element_cycle": whole / ne * 1e9,
             "cycle_over_kernel": whole / kernel,
             "bytes_per_element": model_bytes_per_element(eng),
@@ -134,16 +160,18 @@ def main(argv: list[str] | None = None) -> int:
                for form in args.formulations for ne in args.elements for th in args.threads]
     speedups(records)
     print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
-          f"{'cycle/kernel':>12s} {'speed-up':>8s} {'B/element':>9s} {'RSS MB':>7s} {'load':>5s}",
+          f"{'kinem. CPU':>10s} {'cycle/kernel':>12s} {'speed-up':>8s} {'B/element':>9s} "
+          f"{'RSS MB':>7s} {'load':>5s}",
           file=sys.stderr)
     for r in records:
         print(f"{r['formulation']:11s} {r['elements']:8d} {r['threads']:3d} "
               f"{r['kernel_ns_per_element_cycle']:9.0f} {r['kernel_cpu_ns_per_element_cycle']:8.0f} "
-              f"{r['cycle_over_kernel']:12.2f} {r.get('speedup_over_1_thread', math.nan):8.2f} "
+              f"{r['kinematics_cpu_ns_per_element_cycle']:10.0f} {r['cycle_over_kernel']:12.2f} {r.get('speedup_over_1_thread', math.nan):8.2f} "
               f"{r['bytes_per_element']:9.0f} {r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}",
               file=sys.stderr)
     print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; CPU ns = process "
-          "CPU time (all threads) per element-cycle", file=sys.stderr)
+          "CPU time (all threads) per element-cycle; kinem. CPU = the same with a do-nothing law "
+          "(the law costs the difference)", file=sys.stderr)
     write_json(records, args.out)
     return 0
 

@@ -29,6 +29,7 @@ from numba import njit
 from cordsim.materials.dispatch import N_OUT, OUT_C, OUT_W, update_block
 from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.tensor import right_cauchy_green
+from cordsim.solver import full_block as fb
 from cordsim.solver.tensor3 import inv3
 
 #: status codes written per element
@@ -138,32 +139,10 @@ def _old_work(force, ge, ve, dt_prev):
     return s
 
 
-@njit(inline="always", cache=True)
-def _modal(modes, ue, c):
-    """Modal coefficients c (8, 3) of the nodal field ``ue`` (8, 3): c_m = 1/8 sum_a phi_m(a) u_a
-    (``modes`` = hex8.MODES)."""
-    for m in range(8):
-        for i in range(3):
-            acc = 0.0
-            for a in range(8):
-                acc += modes[m, a] * ue[a, i]
-            c[m, i] = 0.125 * acc
-
-
-@njit(inline="always", cache=True)
-def _natural_gradient(c, p, q, r, out):
-    """out[i, k] = du_i / dxi_k at the natural point (p, q, r) from the modal coefficients c:
-    d/dxi = c1 + c6 eta + c5 zeta + c7 eta zeta, and cyclically (hex8.MODES order)."""
-    for i in range(3):
-        out[i, 0] = c[1, i] + c[6, i] * q + c[5, i] * r + c[7, i] * q * r
-        out[i, 1] = c[2, i] + c[6, i] * p + c[4, i] * r + c[7, i] * p * r
-        out[i, 2] = c[3, i] + c[5, i] * p + c[4, i] * q + c[7, i] * p * q
-
-
 #: elements per block of the ``full`` kernel (8 points each) and of the ``reduced`` kernel: the
 #: law runs over a block at once (SIMD across points); large enough to amortise the vector loop's
 #: run-time overlap checks, small enough that the block's scratch stays in L1/L2
-FULL_BLOCK, REDUCED_BLOCK = 16, 64
+FULL_BLOCK, REDUCED_BLOCK = 64, 64
 
 
 @njit(nogil=True, cache=True)
@@ -172,15 +151,13 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
     (state point of element i, Gauss point g: i * 8 + g).
 
-    Blocks of :data:`FULL_BLOCK` elements: the kinematics of every element of the block, then
-    the law at all of its points in one call (:func:`cordsim.materials.dispatch.update_block`,
-    vectorised across points), then the forces. The kinematics run in the trilinear modal basis
-    (:data:`cordsim.solver.hex8.MODES`): the coordinates and velocities are transformed once per
-    element, after which each Gauss point's dX/dxi, dx/dxi and dv/dxi cost 27 multiply-adds each,
-    and the nodal forces are gathered back from 7 modal sums (f_a = sum_g sum_k dN_a/dxi_k P_gk,
-    P_g = dv_g (dx/dxi)^-1 sigma_g), instead of forming the 8 x 3 shape-function gradients at
-    every point. An inverted element gets status INVERTED and no forces (its points see F = I,
-    so the law stays finite; the engine stops the run).
+    Blocks of :data:`FULL_BLOCK` elements, each stage vectorised across the block
+    (:mod:`cordsim.solver.full_block`): gather and modal transform, kinematics at the 8 Gauss
+    points, F-bar, the law at all of the block's points in one call
+    (:func:`cordsim.materials.dispatch.update_block`), element response (sound speed, bulk
+    viscosity, step, rate, strain), nodal forces; then per element the status and the writes.
+    An inverted element gets status INVERTED and no forces (its points see F = I, so the law
+    stays finite; the engine stops the run).
 
     x: coordinates at t_n; v: velocities at t_{n-1/2}; dt_mat: time since the last material
     update (np.inf: fully relaxed); dt_prev: the step that moved x from t_{n-1} (work increment).
@@ -188,137 +165,46 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
     force, dtv, work, stored_a, hourglass = out.force, out.dt, out.work, out.stored, out.hourglass
     rate_max, strain_max, status = out.rate_max, out.strain_max, out.status
     nb_max = FULL_BLOCK
-    xe0 = np.empty((8, 3))
-    cX = np.empty((8, 3))
-    cx = np.empty((8, 3))
-    cv = np.empty((8, 3))
-    J0 = np.empty((3, 3))
-    J0inv = np.empty((3, 3))
-    jx = np.empty((3, 3))
-    vxi = np.empty((3, 3))
-    F = np.empty((8, 3, 3))
-    P = np.empty((3, 3))
-    Q = np.empty((8, 3))
-    fnew = np.empty((8, 3))
-    # per element of the block
-    xe = np.empty((nb_max, 8, 3))
-    ve = np.empty((nb_max, 8, 3))
-    jxinv = np.empty((nb_max, 8, 3, 3))
-    Jg = np.empty((nb_max, 8))
-    wg = np.empty((nb_max, 8))
-    Lm = np.empty((nb_max, 3, 3))
-    Fm = np.empty((nb_max, 3, 3))
-    vol = np.empty(nb_max)
-    vol0 = np.empty(nb_max)
-    old_dot = np.empty(nb_max)
-    bad = np.empty(nb_max, np.bool_)
-    # per point of the block: F-bar in, law results out
+    nodal = np.empty((3, 8, 3, nb_max))
+    modal = np.empty((3, 8, 3, nb_max))
+    w = np.empty((fb.N_ROWS, nb_max))
+    fn = np.empty((8, 3, nb_max))
     Fs = np.empty((3, 3, 8 * nb_max))
     res = np.empty((N_OUT, 8 * nb_max))
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
-        for k in range(nb):
-            ge = elems[i0 + k]
-            _gather(hexes, ge, X, xe0)
-            _gather(hexes, ge, x, xe[k])
-            _gather(hexes, ge, v, ve[k])
-            old_dot[k] = _old_work(force, ge, ve[k], dt_prev)
-            _modal(modes, xe0, cX)
-            _modal(modes, xe[k], cx)
-            _modal(modes, ve[k], cv)
-            Lm[k] = 0.0
-            Fm[k] = 0.0
-            V0 = 0.0
-            V = 0.0
-            bad[k] = False
-            for g in range(8):
-                p, q, r = gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2]
-                _natural_gradient(cX, p, q, r, J0)
-                wg[k, g] = inv3(J0, J0inv)
-                _natural_gradient(cx, p, q, r, jx)
-                dv = inv3(jx, jxinv[k, g])  # det(dx/dxi): the current volume weight of the point
-                Jg[k, g] = dv / wg[k, g]
-                if not Jg[k, g] > 0.0:
-                    bad[k] = True
-                    break
-                for a in range(3):
-                    for b in range(3):
-                        F[g, a, b] = jx[a, 0] * J0inv[0, b] + jx[a, 1] * J0inv[1, b] + \
-                            jx[a, 2] * J0inv[2, b]
-                _natural_gradient(cv, p, q, r, vxi)
-                for a in range(3):
-                    for b in range(3):
-                        Lm[k, a, b] += (vxi[a, 0] * jxinv[k, g, 0, b] + vxi[a, 1] * jxinv[k, g, 1, b]
-                                        + vxi[a, 2] * jxinv[k, g, 2, b]) * dv
-                        Fm[k, a, b] += F[g, a, b] * wg[k, g]
-                V0 += wg[k, g]
-                V += dv
-            vol[k], vol0[k] = V, V0
-            for g in range(8):
-                scale = 1.0 if bad[k] else (V / V0 / Jg[k, g]) ** (1.0 / 3.0)
-                for a in range(3):
-                    for b in range(3):
-                        if bad[k]:
-                            Fs[a, b, 8 * k + g] = 1.0 if a == b else 0.0
-                        else:
-                            Fs[a, b, 8 * k + g] = scale * F[g, a, b]
+        fb.gather(hexes, elems, i0, nb, X, x, v, force, mass_scale, dt_prev, nodal, w)
+        fb.to_modes(nodal, nb, modal)
+        for g in range(8):
+            fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
+        fb.f_bar(w, nb, Fs)
         update_block(params, state, 8 * i0, 8 * nb, Fs, dt_mat, res)
+        fb.element_response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w)
+        fb.nodal_forces(res, nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]
-            if bad[k]:
+            if w[fb.EL_BAD, k] != 0.0:
                 status[ge] = INVERTED
                 continue
-            V = vol[k]
-            cmax = 0.0
-            stored = 0.0
-            for g in range(8):
-                cmax = max(cmax, res[OUT_C, 8 * k + g])
-                stored += res[OUT_W, 8 * k + g] * wg[k, g]
-            Lk, Fmk = Lm[k], Fm[k]
-            for a in range(3):
-                for b in range(3):
-                    Lk[a, b] /= V
-                    Fmk[a, b] /= vol0[k]
-            div_v = Lk[0, 0] + Lk[1, 1] + Lk[2, 2]
-            length = _length_scale(xe[k], faces, V)
-            cs = cmax / math.sqrt(mass_scale[ge])
-            qv, Qdt = _bulk_viscosity(ctl.density * mass_scale[ge], length, cs, div_v,
-                                      ctl.q1, ctl.q2)
-            Q[:] = 0.0
-            for g in range(8):
-                p, q, r = gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2]
-                dv = Jg[k, g] * wg[k, g]
-                j = 8 * k + g
-                s0, s1, s2 = res[0, j] - qv, res[1, j] - qv, res[2, j] - qv
-                s3, s4, s5 = res[3, j], res[4, j], res[5, j]
-                for d in range(3):
-                    j0, j1, j2 = (jxinv[k, g, d, 0] * dv, jxinv[k, g, d, 1] * dv,
-                                  jxinv[k, g, d, 2] * dv)
-                    P[d, 0] = j0 * s0 + j1 * s3 + j2 * s5
-                    P[d, 1] = j0 * s3 + j1 * s1 + j2 * s4
-                    P[d, 2] = j0 * s5 + j1 * s4 + j2 * s2
-                for d in range(3):
-                    P0, P1, P2 = P[0, d], P[1, d], P[2, d]
-                    Q[1, d] += P0
-                    Q[2, d] += P1
-                    Q[3, d] += P2
-                    Q[4, d] += r * P1 + q * P2
-                    Q[5, d] += r * P0 + p * P2
-                    Q[6, d] += q * P0 + p * P1
-                    Q[7, d] += q * r * P0 + p * r * P1 + p * q * P2
+            finite = math.isfinite(w[fb.EL_C, k])
+            dot = w[fb.EL_OLD_DOT, k]
             for a in range(8):
                 for d in range(3):
-                    acc = 0.0
-                    for m in range(1, 8):
-                        acc += modes[m, a] * Q[m, d]
-                    fnew[a, d] = 0.125 * acc
-            if not (math.isfinite(cmax) and math.isfinite(fnew.sum())):
+                    f = fn[a, d, k]
+                    finite = finite and math.isfinite(f)
+                    dot += f * nodal[2, a, d, k] * dt_prev
+            if not finite:
                 status[ge] = NOT_FINITE
                 continue
-            dt_e = length / (Qdt + math.sqrt(Qdt * Qdt + cs * cs))
-            _finish(force, dtv, work, stored_a, hourglass, rate_max, strain_max, ge, fnew, ve[k],
-                    dt_prev, old_dot[k], stored, 0.0, _effective_rate(Lk),
-                    _principal_strain(Fmk), dt_e)
+            for a in range(8):
+                for d in range(3):
+                    force[ge, a, d] = fn[a, d, k]
+            work[ge] += 0.5 * dot
+            stored_a[ge] = w[fb.EL_STORED, k]
+            hourglass[ge] = 0.0
+            rate_max[ge] = max(rate_max[ge], w[fb.EL_RATE, k])
+            strain_max[ge] = max(strain_max[ge], w[fb.EL_STRAIN, k])
+            dtv[ge] = w[fb.EL_DT, k]
 
 
 @njit(nogil=True, cache=True)

@@ -1,0 +1,27 @@
+"""The benchmark command runs and reports every row of issue 9's table (no timing is asserted:
+speed is measured by the command, not by tests)."""
+
+import json
+
+from cordsim import bench
+
+
+def test_benchmark_reports_every_row(tmp_path):
+    out = tmp_path / "solver.json"
+    assert bench.main(["--elements", "64", "--threads", "1", "--cycles", "1", "--repeats", "1",
+                       "--out", str(out)]) == 0
+    records = json.loads(out.read_text())
+    assert {r["formulation"] for r in records} == {"full", "reduced"}
+    for r in records:
+        for key in ("kernel_ns_per_element_cycle", "kernel_cpu_ns_per_element_cycle",
+                    "kinematics_cpu_ns_per_element_cycle", "cycle_over_kernel",
+                    "bytes_per_element", "peak_rss_mb", "machine", "commit"):
+            assert key in r
+        assert r["kinematics_cpu_ns_per_element_cycle"] > 0.0
+
+
+def test_no_law_gives_zero_stress():
+    import numpy as np
+
+    sigma, c, w = bench.NO_LAW.kernel(bench.NO_LAW.params, (), 0, np.eye(3), 1e-6)
+    assert sigma == (0.0,) * 6 and c == 50.0 and w == 0.0
