@@ -20,8 +20,10 @@ def test_benchmark_reports_every_row(tmp_path):
         assert r["kinematics_cpu_ns_per_element_cycle"] > 0.0
 
 
-def test_no_law_gives_zero_stress():
+def test_null_law_gives_zero_stress():
     import numpy as np
 
-    sigma, c, w = bench.NO_LAW.kernel(bench.NO_LAW.params, (), 0, np.eye(3), 1e-6)
+    from cordsim.materials.null import NULL
+
+    sigma, c, w = NULL.kernel(NULL.params, (), 0, np.eye(3), 1e-6)
     assert sigma == (0.0,) * 6 and c == 50.0 and w == 0.0

@@ -3,8 +3,8 @@ cycle, ``full`` and ``reduced``, cord material (Ogden + 3 Prony terms, paper Tab
 requested mesh sizes and thread counts: the rows of issue 9's table (kernel, whole cycle over
 kernel, bytes per element with all state, 2-thread speed-up), with peak RSS, the machine's load,
 machine and commit. Each figure is the best of ``--repeats`` timed runs. The profile split: the
-same element pass with a do-nothing law (zero stress) gives the kinematics' CPU time, and the
-law's is the difference.
+same element pass with a do-nothing law (:mod:`cordsim.materials.null`) gives the kinematics'
+CPU time, and the law's is the difference.
 
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
@@ -16,6 +16,7 @@ or load from the disk cache) is reported per formulation.
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import os
 import platform
@@ -24,14 +25,12 @@ import subprocess
 import sys
 import time
 
-from typing import NamedTuple
-
 import numba
 import numpy as np
 
 from cordsim.io import write_json
-from cordsim.materials import Material, NoState
-from cordsim.materials.jit import point
+from cordsim.materials import Material
+from cordsim.materials.null import NULL
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0,
         "viscoelastic": {"reading": "overstress", "prony": [{"G": 0.033, "beta_per_s": 2.0},
@@ -45,20 +44,6 @@ def _commit() -> str:
                               text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
-
-
-class _NoLawParams(NamedTuple):
-    c: float
-
-
-@point
-def _no_law(p, state, q, F, dt):
-    """A do-nothing law: zero stress, a fixed sound speed (the element pass without the law)."""
-    return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), p.c, 0.0
-
-
-#: the do-nothing law as a material (cord density and small-strain wave speed)
-NO_LAW = Material("no_law", 1040.0, _NoLawParams(50.0), _no_law, 50.0, None, lambda n: NoState())
 
 
 def _engine(n_elements: int, formulation: str, material: Material | None = None):
@@ -103,6 +88,12 @@ def _best_of(repeats: int, cycles: int, step) -> tuple[float, float]:
 def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeats: int) -> dict:
     """One benchmark record (the engine is compressed so the material does real work)."""
     numba.set_num_threads(threads)
+    bare = _engine(n_elements, formulation, NULL)
+    bare.cycle()
+    _, kinematics_cpu = _best_of(repeats, cycles,
+                                 lambda: bare.element_pass(bare.dt_half, bare.dt_half))
+    del bare  # one engine at a time, so that the peak RSS is one model's
+    gc.collect()
     eng = _engine(n_elements, formulation)
     ne = eng.hexes.shape[0]
     t0 = time.perf_counter()
@@ -113,10 +104,6 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
     kernel, kernel_cpu = _best_of(repeats, cycles,
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
     whole, _ = _best_of(repeats, cycles, eng.cycle)
-    bare = _engine(n_elements, formulation, NO_LAW)
-    bare.cycle()
-    _, kinematics_cpu = _best_of(repeats, cycles,
-                                 lambda: bare.element_pass(bare.dt_half, bare.dt_half))
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
