@@ -77,15 +77,6 @@ def _length_scale(xe, faces, volume):
 
 
 @njit(inline="always", cache=True)
-def _bulk_viscosity(rho, length, c, div_v, q1, q2):
-    """LS-DYNA bulk viscosity in compression: pressure q and the step-limiting speed term Q."""
-    if div_v >= 0.0:
-        return 0.0, 0.0
-    q = rho * length * (q1 * length * div_v * div_v - q2 * c * div_v)
-    return q, q1 * length * abs(div_v) + q2 * c
-
-
-@njit(inline="always", cache=True)
 def _effective_rate(L):
     """sqrt(2/3 D':D') of the velocity gradient L (equals the axial rate in isochoric uniaxial)."""
     tr = (L[0, 0] + L[1, 1] + L[2, 2]) / 3.0
@@ -147,7 +138,7 @@ FULL_BLOCK, REDUCED_BLOCK = 64, 64
 
 @njit(nogil=True, cache=True)
 def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
-               dt_mat, dt_prev, gauss_xi, modes, faces, out):
+               dt_mat, dt_prev, gauss_xi, out):
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
     (state point of element i, Gauss point g: i * 8 + g).
 
@@ -275,8 +266,8 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
             div_v = L[k, 0, 0] + L[k, 1, 1] + L[k, 2, 2]
             length = _length_scale(xe[k], faces, V)
             cs = c / math.sqrt(mass_scale[ge])
-            qv, Qdt = _bulk_viscosity(ctl.density * mass_scale[ge], length, cs, div_v,
-                                      ctl.q1, ctl.q2)
+            qv, Qdt = fb.bulk_viscosity(ctl.density * mass_scale[ge], length, cs, div_v,
+                                        ctl.q1, ctl.q2)
             s0, s1, s2 = res[0, k] - qv, res[1, k] - qv, res[2, k] - qv
             s3, s4, s5 = res[3, k], res[4, k], res[5, k]
             # hourglass generalized displacements q_k = sum_a gamma_ak (x_a - X_a)

@@ -170,7 +170,7 @@ class Engine:
         if p.spec.formulation == "full":
             (full_cycle if cached else full_cycle_uncached)(m.params, p.state, p.controls, p.elems, first, last,
                        self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,
-                       hex8.GAUSS_XI, hex8.MODES, hex8.FACES, self.out)
+                       hex8.GAUSS_XI, self.out)
         else:
             (reduced_cycle if cached else reduced_cycle_uncached)(m.params, p.state, p.controls, p.elems, first, last,
                           self.mass_scale, self.hexes, self.X, self.x, self.v, dt_mat, dt_prev,

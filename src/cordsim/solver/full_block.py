@@ -186,6 +186,15 @@ def _length_scale(nodal, k, volume):
 
 
 @point
+def bulk_viscosity(rho, length, c, div_v, q1, q2):
+    """LS-DYNA bulk viscosity in compression: pressure q and the step-limiting speed term Q
+    (both 0 in expansion; selects, so it vectorises). Shared with the ``reduced`` kernel."""
+    compressing = div_v < 0.0
+    q = rho * length * (q1 * length * div_v * div_v - q2 * c * div_v)
+    return (q if compressing else 0.0), (q1 * length * abs(div_v) + q2 * c if compressing else 0.0)
+
+
+@point
 def _effective_rate(L):
     """sqrt(2/3 D':D') of the velocity gradient L (row-major 9-tuple)."""
     tr = (L[0] + L[4] + L[8]) / 3.0
@@ -230,9 +239,7 @@ def element_response(res, nodal, nb, density, q1, q2, w):
         length = _length_scale(nodal, k, V)
         cs = cmax / math.sqrt(ms)
         rho = density * ms
-        compressing = div_v < 0.0
-        qv = rho * length * (q1 * length * div_v * div_v - q2 * cs * div_v) if compressing else 0.0
-        Qdt = q1 * length * abs(div_v) + q2 * cs if compressing else 0.0
+        qv, Qdt = bulk_viscosity(rho, length, cs, div_v, q1, q2)
         w[EL_C, k] = cmax
         w[EL_STORED, k] = stored
         w[EL_QV, k] = qv
