@@ -1,16 +1,17 @@
 """Compile options of the point-level functions (the laws' kernels and their helpers, which run
 once per integration point every cycle) and of the loops over a block of points that call them.
 
-``point``: no reference-counting runtime (NRT), the NumPy error model, and inlined into the
-caller while Numba compiles it. These functions never allocate; with NRT on, every array view
-or array pulled out of a parameter or state tuple costs an atomic incref/decref call pair (55 of
-the 130 ns of a QLV update, docs/performance.md), and a function compiled this way cannot create
-arrays, which keeps the laws honest about allocation. Under the Python error model every
-division tests its divisor and may raise ZeroDivisionError: that branch keeps a loop over points
-scalar, and the laws already flag a bad point by NaN (division by zero gives inf/NaN here).
-Inlining makes the whole law one straight-line body inside the block loop, which LLVM can
-vectorise across points; a ``point`` function called from ordinary jitted code is compiled with
-that caller's options, so the element kernels reach the laws only through :data:`block` loops.
+``point``: no reference-counting runtime (NRT), the NumPy error model, and force-inlined by LLVM
+into its callers. These functions never allocate; with NRT on, every array view or array pulled
+out of a parameter or state tuple costs an atomic incref/decref call pair (55 of the 130 ns of a
+QLV update, docs/performance.md), and a function compiled this way cannot create arrays, which
+keeps the laws honest about allocation. Under the Python error model every division tests its
+divisor and may raise ZeroDivisionError: that branch keeps a loop over points scalar, and the
+laws already flag a bad point by NaN (division by zero gives inf/NaN here). Inlining makes the
+whole law one straight-line body inside the block loop, which LLVM can vectorise across points.
+It is LLVM's inlining (``forceinline``), not Numba's (``inline="always"``, which re-types the
+callee inside every caller: one block loop took 100 s to compile that way, 4 s this way), so each
+function keeps its own options wherever it is called from.
 
 ``block``: a loop over the points of a block (structure-of-arrays inputs and outputs), with the
 options of ``point`` but compiled on its own. LLVM vectorises such a loop only after proving at
