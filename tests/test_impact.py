@@ -80,6 +80,19 @@ def test_volume_fractions_hand_case():
 
 # --- settings -------------------------------------------------------------------------------
 
+def test_separation_index_after_the_peak():
+    """The first force-free row after the peak displacement; a force-free row before the peak
+    (the pellet not yet arrived) does not count; None while the pellet still presses."""
+    d = np.array([0.0, 1.0, 3.0, 4.0, 3.5, 2.0, 1.0])
+    f = np.array([0.0, 2.0, 1.0, 0.5, 0.2, 0.0, 0.0])
+    assert impact.separation_index(d, f) == 5
+    assert impact.separation_index(d, np.r_[f[:5], 0.1, 0.1]) is None
+    ds = xr.Dataset({"pellet_displacement_sampled": ("t", d), "pellet_force_sampled": ("t", f)})
+    assert impact.sampled_contact_end(ds) == 5
+    ds["pellet_force_sampled"] = ("t", np.full(7, 0.1))
+    assert impact.sampled_contact_end(ds) == 6  # no separation: the record's end
+
+
 def test_bad_settings_name_key_value_and_range():
     with pytest.raises(ValueError, match=r"prestretch = 0\.7 .*\[0, 0\.5\)"):
         impact.ImpactSettings(prestretch=0.7)

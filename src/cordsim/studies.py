@@ -26,7 +26,7 @@ import xarray as xr
 from cordsim.analysis import gci, grid_size
 from cordsim.paper import reported_value
 from cordsim.reproduction import row
-from cordsim.scenarios.impact import separation_index
+from cordsim.scenarios.impact import sampled_contact_end
 
 #: the paper's velocity table columns (data/paper/velocities.csv), by level
 VELOCITY_LEVELS = {"min": "min_m_s", "average": "average_m_s", "max": "max_m_s"}
@@ -354,7 +354,7 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
 def run_trial(ds: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
     """A run's pellet trajectory at the experiment's sampling rate, from first contact to the
     pellet leaving the cord (the part the paper's phase split is defined on)."""
-    k = separation_index(ds) + 1
+    k = sampled_contact_end(ds) + 1
     return ds.time_sampled.values[:k], ds.pellet_displacement_sampled.values[:k]
 
 

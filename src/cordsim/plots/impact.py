@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from cordsim.scenarios.impact import phases, separation_index  # noqa: E402
+from cordsim.scenarios.impact import phases, sampled_contact_end  # noqa: E402
 
 NO_DATA_NOTE = "no experimental curves are bundled (data/experimental/impact/ is empty)"
 PHASE_COLORS = {"loading": "tab:blue", "rebound": "tab:orange", "unloading": "tab:green"}
@@ -108,7 +108,7 @@ def fig9(runs: Mapping[str, xr.Dataset], curves: Sequence[pd.DataFrame],
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     for ds, color in zip(_pellets(runs), ("tab:blue", "tab:orange", "tab:green")):
         split = phases(ds)
-        k = separation_index(ds) + 1
+        k = sampled_contact_end(ds) + 1
         t = ds.time_sampled.values[:k]
         d = ds.pellet_displacement_sampled.values[:k]
         late = t >= split.t_rebound_end

@@ -355,9 +355,9 @@ STRAIN_GRID = np.linspace(0.0, 1.0, 101)
 def contact_strain_rate(eng: Engine, ds: xr.Dataset, settings: ImpactSettings) -> xr.Variable:
     """Per element, the sampled ("maximum mean") strain rate of :mod:`cordsim.solver.strain_rate`
     maximised over the contact only: sampling intervals of ``settings.strain_rate_interval``
-    ending by the first field frame at or after the pellet's separation (the first history row
-    after the peak displacement without a pellet force; the whole run if there is none), from
-    the field frames.
+    ending by the first field frame at or after the pellet's separation
+    (:func:`separation_index` on the history rows; the whole run if there is none), from the
+    field frames.
 
     Why a window: after the pellet leaves, the pre-stretched cord rings, and the sampled rate of
     the far cord reaches its maximum then (coarse 1.5 mm, 140 mm, pellet I: the 40-71 mm
@@ -365,9 +365,8 @@ def contact_strain_rate(eng: Engine, ds: xr.Dataset, settings: ImpactSettings) -
     whole-record maximum puts all of the cord above 77.22 /s. The paper's Fig. 12 counts the
     rates "observed during pellet impacts"."""
     times = ds.field_time.values
-    peak = int(np.argmax(ds.pellet_displacement.values))
-    off = np.flatnonzero(ds.pellet_force.values[peak:] <= 0.0)
-    t_sep = ds.time.values[peak + off[0]] if off.size else np.inf
+    sep = separation_index(ds.pellet_displacement.values, ds.pellet_force.values)
+    t_sep = ds.time.values[sep] if sep is not None else np.inf
     last = min(int(np.searchsorted(times, t_sep - 1e-12 * times[-1])), len(times) - 1)
     stride = round(settings.strain_rate_interval / settings.field_interval)
     u = ds.displacement.values
@@ -570,20 +569,26 @@ def reading_comparison(runs: Mapping[str, xr.Dataset], paper: Mapping[tuple[str,
     return rows
 
 
-def separation_index(ds: xr.Dataset) -> int:
-    """Index of the first 4,500 Hz sample after the peak displacement with no pellet contact
-    force (the pellet has left the cord), or the last sample."""
+def separation_index(displacement: np.ndarray, force: np.ndarray) -> int | None:
+    """Index of the pellet's separation in a displacement / contact-force record (history rows
+    or 4,500 Hz samples): the first row after the peak displacement with no contact force;
+    None if the pellet is still in contact at the end."""
+    peak = int(np.argmax(displacement))
+    off = np.flatnonzero(force[peak:] <= 0.0)
+    return peak + int(off[0]) if off.size else None
+
+
+def sampled_contact_end(ds: xr.Dataset) -> int:
+    """Index of the last 4,500 Hz sample of the contact: the separation, or the last sample."""
     d = ds.pellet_displacement_sampled.values
-    f = ds.pellet_force_sampled.values
-    peak = int(np.argmax(d))
-    off = np.flatnonzero(f[peak:] <= 0.0)
-    return peak + int(off[0]) if off.size else len(d) - 1
+    sep = separation_index(d, ds.pellet_force_sampled.values)
+    return len(d) - 1 if sep is None else sep
 
 
 def phases(ds: xr.Dataset):
     """Loading / rebound / unloading of the simulated trajectory by the paper's method
     (:func:`cordsim.analysis.split_phases` on the 4,500 Hz samples up to separation)."""
-    k = separation_index(ds) + 1
+    k = sampled_contact_end(ds) + 1
     try:
         return split_phases(ds.time_sampled.values[:k], ds.pellet_displacement_sampled.values[:k])
     except ValueError as err:
