@@ -166,6 +166,8 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
     support_friction: 0.1    # not stated: the same tissue-metal value on the support
     formulation: full        # paper: fully integrated hexahedra
     penalty_scale: 0.1       # k = 0.1 m / dt_ref^2, dt_ref the largest step seen
+    mass_scaling: initial    # once at t = 0 | dynamic: re-scaled every cycle (LS-DYNA default;
+                             # +24% force at 70% at 0.5 /s, 80 us: scenarios/indentation.py)
     output_step: 0.0025      # compression between history rows
   mesh_study:                # paper: force at 10-50% for 0.8, 0.6, 0.45 mm
     meshes: [indentation_h0.8_t0.13_quarter, indentation_h0.6_t0.13_quarter,
@@ -175,7 +177,7 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
   mass_scaling_check:        # issue 5: force within 1% of a run with less scaling
     rate_per_s: 0.5
     target_dt_us: 40.0       # half the 0.5 /s target: 4x less added mass
-    checkpoint_compression: 0.3
+    checkpoint_compression: 0.6   # the paper's 60% agreement limit
 
 # Sim-to-real gap diagnosis (issue 7; cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
 gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)

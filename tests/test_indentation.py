@@ -76,9 +76,9 @@ def test_support_reaction_balances_indenter_force(indented):
     < 2%, the usual quasi-static bar being 5-10%; past the preload transient at 5% compression)
     the two forces averaged over 2% compression windows, which smooth the per-cycle chatter of
     the few contact nodes of this coarse mesh, agree to 5%. And cycle by cycle the balance is
-    exact: over 100 more cycles the model's momentum change equals the sum of
-    dt_n (F_support - F_indenter) of the two force channels to round-off (1e-9 of the impulse),
-    so neither channel misses or mis-signs a force."""
+    exact: over 100 more cycles the sum of the kicks m (v_{n+1/2} - v_{n-1/2}) equals the sum
+    of dt_n (F_support - F_indenter) of the two force channels to round-off (1e-9 of the
+    impulse), so neither channel misses or mis-signs a force."""
     mesh, model, pre, x_pre, ds = indented
     assert inertia_summary(ds)["max_kinetic_internal_ratio"] < 0.02
     fi, fs = ds["indenter_force"].values, ds["support_force"].values
@@ -89,15 +89,15 @@ def test_support_reaction_balances_indenter_force(indented):
     assert np.max(np.abs(mean_s / mean_i - 1.0)) < 0.05
 
     eng = model.engine
-    momentum0 = model.factor * float(eng.mass @ eng.v[:, 1])
-    balance = impulse = 0.0
+    kicks = balance = impulse = 0.0
     for _ in range(100):
-        dt_prev = eng.dt_half
+        dt_prev, v_prev = eng.dt_half, eng.v[:, 1].copy()
         dt_n = 0.5 * (dt_prev + eng.cycle())  # the kick of v_{n-1/2} -> v_{n+1/2}
+        # m dv of the kick, with the mass the kick used (dynamic scaling may have raised it)
+        kicks += model.factor * float(eng.mass @ (eng.v[:, 1] - v_prev))
         balance += dt_n * (model.support_force() - model.indenter_force())
         impulse += dt_n * model.indenter_force()
-    momentum1 = model.factor * float(eng.mass @ eng.v[:, 1])
-    assert momentum1 - momentum0 == pytest.approx(balance, abs=1e-9 * impulse)
+    assert kicks == pytest.approx(balance, abs=1e-9 * impulse)
 
 
 def test_setup_rejects_bad_input():
@@ -111,6 +111,8 @@ def test_setup_rejects_bad_input():
         IndentationSetup.from_config({**base, "fillet_mm": 3.0})  # face radius is 2.5 mm
     with pytest.raises(ValueError, match=r"target_dt = -2e-06"):
         IndentationSetup.from_config({**base, "target_dt_us": -2.0})
+    with pytest.raises(ValueError, match=r"mass_scaling = 'always' .*\('initial', 'dynamic'\)"):
+        IndentationSetup.from_config({**base, "mass_scaling": "always"})
 
 
 def test_plan_names_every_run_once():
@@ -124,7 +126,7 @@ def test_plan_names_every_run_once():
     scaled, reference = p.mass_check
     assert scaled == p.main[(0.5, "overstress")]
     assert reference == f"{study}_overstress_r0.5_dt40us"
-    assert p.runs[reference]["setup"]["final_compression"] == pytest.approx(0.32)
+    assert p.runs[reference]["setup"]["final_compression"] == pytest.approx(0.62)
     cord = p.runs[p.main[(5.0, "normalized")]]["materials"]["cord"]
     assert cord["viscoelastic"]["reading"] == "normalized"
     bad = {**section, "mass_scaling_check": {**section["mass_scaling_check"],

@@ -309,7 +309,7 @@ properties:
         type: object
         additionalProperties: false
         required: [preload_N, face_area_mm2, fillet_mm, indenter_length_mm, indenter_friction,
-                   support_friction, formulation, penalty_scale, output_step]
+                   support_friction, formulation, penalty_scale, mass_scaling, output_step]
         properties:
           preload_N: {type: number, exclusiveMinimum: 0, maximum: 10}
           face_area_mm2: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1000}
@@ -319,6 +319,7 @@ properties:
           support_friction: {type: number, minimum: 0, maximum: 1}
           formulation: {enum: [full, reduced]}
           penalty_scale: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+          mass_scaling: {enum: [dynamic, initial]}
           output_step: {type: number, exclusiveMinimum: 0, maximum: 0.1}
       mesh_study:
         type: object

@@ -29,7 +29,14 @@ cell's zero absorbs in the experiment.
 
 Mass scaling (``target_dt``) is for the slow rates; the dataset carries the kinetic/internal
 energy ratio and the support force, so inertia can be judged: with no body force and no y
-constraint on the symmetry planes, support force - indenter force = dP_y/dt of the cord.
+constraint on the symmetry planes, support force - indenter force = dP_y/dt of the cord. That
+balance is blind to lateral inertia (the symmetry planes take the x and z momentum), which is
+why ``mass_scaling`` is ``initial`` (once at t = 0): the cord under the indenter stiffens as it
+is compressed, and the step of the 0.45 mm, 0.5 /s run falls from the 80 us target to 38 us at
+the preload and 4.5 us at 70% (78,252 cycles). Re-scaled every cycle (``dynamic``, LS-DYNA's
+default) the same run takes 21,037 cycles but adds the mass where the cord bulges sideways: its
+force is 1.0 / 3.8 / 9.8 / 24% above the once-scaled run's at 30 / 50 / 60 / 70% compression,
+with a y-force imbalance of only 2%.
 """
 
 from __future__ import annotations
@@ -63,6 +70,9 @@ FORCE_WINDOW = 0.02
 CHECK_MARGIN = 0.02
 #: the preload must be reached before the indenter has travelled this share of D0
 MAX_PRELOAD_TRAVEL = 0.5
+#: mass scaling modes: "initial" scales once from the reference state; "dynamic" (LS-DYNA's
+#: default, MS1ST = 0) keeps the step at the target as the cord stiffens under the indenter
+MASS_SCALING = ("initial", "dynamic")
 
 
 def _check(key: str, value: Any, ok: bool, allowed: str) -> None:
@@ -85,6 +95,7 @@ class IndentationSetup:
     indenter_friction: float = 0.1
     support_friction: float = 0.1
     target_dt: float | None = None  # mass scaling target step, s (None: no scaling)
+    mass_scaling: str = "initial"  # "initial": once at t = 0 | "dynamic": re-scaled every cycle
     output_step: float = 0.0025  # compression between history rows
     approach_ramp: float = 0.02  # velocity ramp-up time x v / D0 (first contact is no impact)
     formulation: str = "full"
@@ -102,6 +113,8 @@ class IndentationSetup:
                "[0, 1]")
         _check("target_dt", self.target_dt,
                self.target_dt is None or 0.0 < self.target_dt <= 1e-3, "None or (0, 1e-3] s")
+        _check("mass_scaling", self.mass_scaling, self.mass_scaling in MASS_SCALING,
+               f"one of {MASS_SCALING}")
         _check("output_step", self.output_step, 0.0 < self.output_step <= 0.1, "(0, 0.1]")
         _check("formulation", self.formulation, self.formulation in FORMULATIONS,
                f"one of {FORMULATIONS}")
@@ -177,7 +190,9 @@ def build_model(mesh, materials: Mapping[str, Mapping[str, Any]],
              ContactPair(support, outer, setup.support_friction, setup.penalty_scale)]
     engine = Engine(mesh, build_parts(mesh, materials, setup.formulation),
                     bcs=symmetry_bcs(mesh), contacts=pairs, bodies=[indenter, support],
-                    target_dt=setup.target_dt)
+                    target_dt=setup.target_dt,
+                    dynamic_mass_scaling=setup.target_dt is not None
+                    and setup.mass_scaling == "dynamic")
     return IndentationModel(engine, indenter, travel, pairs[0], pairs[1], depth0, velocity,
                             full_model_factor(mesh))
 

@@ -5,7 +5,9 @@ Energy bookkeeping (J, deformable body): internal = integrated stress power per 
 bulk viscosity), stored = the laws' w integrated over the reference volume, viscous dissipation =
 internal - stored, hourglass = the spring energy of the reduced elements, external work = work of
 everything that is not internal force (gravity, contact forces on the nodes, BC reactions).
-balance error = kinetic + internal + hourglass - external work - (its value at t = 0). Contact and
+balance error = kinetic + internal + hourglass - external work - mass-scaling work (the kinetic
+energy of mass added during the run, :class:`cordsim.solver.engine.Engine`) - (its value at
+t = 0). Contact and
 friction energies are those the contact pairs report (already inside the external work).
 History rows hold the energies and contact forces at t_n of the cycle that computed them; body
 positions and velocities are read after the bodies advanced (t_{n+1}); fields are written at the
@@ -36,7 +38,8 @@ def _energies(eng: Engine) -> dict[str, np.ndarray | float]:
         [np.sum(out.hourglass[p.elems]) for p in eng.parts])
     stored = np.array([np.sum(out.stored[p.elems]) for p in eng.parts])
     return {"kinetic": eng.kinetic, "internal": internal, "stored": stored, "hourglass": hg,
-            "external": eng.external_work}
+            "external": eng.external_work, "mass_scaling": eng.mass_scaling_work,
+            "added_mass": eng.added_mass}
 
 
 class _Recorder:
@@ -73,7 +76,8 @@ class _Recorder:
             return
         self.next_out += self.settings.output_interval
         e = _energies(eng)
-        total = e["kinetic"] + float(np.sum(e["internal"])) + e["hourglass"] - e["external"]
+        total = (e["kinetic"] + float(np.sum(e["internal"])) + e["hourglass"] - e["external"]
+                 - e["mass_scaling"])
         if self.e0 is None:
             self.e0 = total
         balance = total - self.e0
@@ -146,8 +150,13 @@ def to_dataset(eng: Engine, rec: _Recorder) -> xr.Dataset:
         "hourglass_energy": (("time",), _stack(rows, "hourglass", ()), "J", "hourglass energy"),
         "external_work": (("time",), _stack(rows, "external", ()), "J",
                           "work of external forces, contact and reactions on the nodes"),
+        "mass_scaling_work": (("time",), _stack(rows, "mass_scaling", ()), "J",
+                              "kinetic energy of the mass added by dynamic mass scaling"),
+        "added_mass": (("time",), _stack(rows, "added_mass", ()), "kg",
+                       "mass added by mass scaling (this model)"),
         "energy_balance_error": (("time",), _stack(rows, "balance", ()), "J",
-                                 "kinetic + internal + hourglass - external work - initial"),
+                                 "kinetic + internal + hourglass - external work - mass-scaling "
+                                 "work - initial"),
         "contact_force": (("time", "pair", "component"),
                           _stack(rows, "contact_force", (npairs, 3)), "N",
                           "contact force on the rigid body"),

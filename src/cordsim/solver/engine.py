@@ -10,6 +10,13 @@ One cycle, with x = x_n and v = v_{n-1/2} on entry:
   4. the applied external force (incl. reactions) m dv/dt_n + f_int gives the external work by the
      same trapezoidal rule as the internal work, so the balance is exact to O(dt^2);
   5. rigid bodies advance, x_{n+1} = x_n + dt_{n+1/2} v_{n+1/2}.
+
+Mass scaling (``target_dt``) raises the density of every element whose stable step is below
+the target, once from the reference state; with ``dynamic_mass_scaling`` also after the element
+pass of every cycle (LS-DYNA's DT2MS < 0 with MS1ST = 0), so elements that stiffen or thin out
+as they deform keep the step at the target instead of dragging it down. A mass raised at a
+moving node carries kinetic energy no force did work for: it is booked in
+``mass_scaling_work``, which the energy balance counts with the external work.
 """
 
 from __future__ import annotations
@@ -62,9 +69,14 @@ class Engine:
                  bcs: Sequence[NodalBC] = (), contacts: Sequence = (), bodies: Sequence = (),
                  gravity: Sequence[float] | None = None, dt_safety: float = 0.9,
                  bulk_q1: float = 1.5, bulk_q2: float = 0.06,
-                 target_dt: float | None = None, max_dt: float | None = None,
-                 min_elements_per_thread: int = 1000) -> None:
+                 target_dt: float | None = None, dynamic_mass_scaling: bool = False,
+                 max_dt: float | None = None, min_elements_per_thread: int = 1000) -> None:
         check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt)
+        if dynamic_mass_scaling and target_dt is None:
+            raise ValueError("dynamic_mass_scaling = True needs a target_dt; allowed: a "
+                             "target_dt in s, or dynamic_mass_scaling = False")
+        self.target_dt = target_dt
+        self.dynamic_mass_scaling = bool(dynamic_mass_scaling)
         # an upper bound on the step (None: the stable step alone): a soft model whose stable
         # step lets a fast contact move a node a large share of an element per cycle
         self.max_dt = np.inf if max_dt is None else float(max_dt)
@@ -118,6 +130,9 @@ class Engine:
             if target_dt is not None:
                 self._scale_mass(elems, spec.material.wave_speed0, target_dt)
         self.added_mass = float(np.sum((self.mass_scale - 1.0) * self.density * self.V0))
+        self.mass_scaling_work = 0.0
+        # each element corner's share of the volume: a density change moves the nodal masses
+        self.corner_volume = nodal_volume if self.dynamic_mass_scaling else nodal_volume[:0]
         corner_mass = (self.density * self.mass_scale)[:, None] * nodal_volume
         self.mass = np.zeros((n_nodes, 1))
         gather(self.indptr, self.rows, corner_mass.reshape(-1, 1), self.mass)
@@ -157,6 +172,25 @@ class Engine:
         """Per-element density factor so that safety * L/c >= target_dt (c ~ rho^(-1/2))."""
         dt_e = self.dt_safety * self._element_dt0(elems, c0)
         self.mass_scale[elems] = np.maximum(1.0, (target_dt / dt_e) ** 2)
+
+    def _raise_mass(self) -> None:
+        """Dynamic mass scaling after an element pass: every element whose step (``out.dt``,
+        at its current mass) fell below the target gets the density factor that brings it back
+        (c ~ rho^(-1/2); with bulk viscosity the step comes back slightly short, and the next
+        pass tops it up). The kinetic energy the added mass carries at v_{n-1/2} goes to
+        ``mass_scaling_work``. This cycle keeps the step of the lighter mass (conservative)."""
+        dt_e = self.dt_safety * self.out.dt
+        low = np.flatnonzero(dt_e < self.target_dt)
+        if not low.size:
+            return
+        old = self.mass_scale[low]
+        self.mass_scale[low] = old * (self.target_dt / dt_e[low]) ** 2
+        corner = ((self.mass_scale[low] - old) * self.density[low])[:, None] \
+            * self.corner_volume[low]
+        dm = np.bincount(self.hexes[low].ravel(), corner.ravel(), minlength=self.mass.size)
+        self.mass_scaling_work += 0.5 * float(np.dot(dm, np.einsum("ij,ij->i", self.v, self.v)))
+        self.mass += dm
+        self.added_mass += float(corner.sum())
 
     def _initial_dt(self) -> float:
         dts = [np.min(self._element_dt0(p.elems, p.spec.material.wave_speed0)
@@ -238,6 +272,8 @@ class Engine:
         if not np.isfinite(dt_next) or dt_next <= 0.0:
             raise SimulationError(f"stable time step {dt_next!r} s is not positive",
                                   time=self.t)
+        if self.dynamic_mass_scaling:
+            self._raise_mass()
         dt_n = 0.5 * (dt_prev + dt_next) if self.cycles else 0.5 * dt_next
         f_ext = self.gravity_force.copy()
         for pair in self.contacts:
