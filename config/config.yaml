@@ -121,6 +121,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
                                # (cordsim.solver.strain_rate; assumptions.csv)
   max_dt_us: 2.0               # step bound: the pia-free model (cord alone ~35 us) would let the
                                # pellet move a node 10-20% of an element per step (pia: ~1 us)
+  subcycle: 1                  # 1: off. N > 1: cord elements away from the pia step N x the pia's
+                               # step (an option; its effect is measured in docs/performance.md)
 
 # The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
 studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in

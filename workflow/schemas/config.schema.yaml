@@ -264,6 +264,7 @@ properties:
       rate_threshold_per_s: {type: number, exclusiveMinimum: 0}
       strain_rate_interval_us: {type: number, exclusiveMinimum: 0, maximum: 500000}
       max_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
+      subcycle: {type: integer, minimum: 1, maximum: 64}
   figures:
     type: object
     additionalProperties: false

@@ -100,7 +100,8 @@ class ImpactSettings:
     (:mod:`cordsim.solver.strain_rate`; data/paper/assumptions.csv); ``max_dt``: an upper bound
     on the time step (the pia-free model's cord alone allows ~35 us, in which the pellet moves a
     node 10-20% of an element and the penalty contact loses energy; the pia models step at
-    ~1 us and never reach it)."""
+    ~1 us and never reach it); ``subcycle``: the engine's subcycling factor (1: off; N > 1: the
+    cord away from the pia steps N x the pia's step, :class:`cordsim.solver.engine.Engine`)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -119,6 +120,7 @@ class ImpactSettings:
     rate_threshold: float = 77.22
     strain_rate_interval: float = 100e-6
     max_dt: float = 2e-6
+    subcycle: int = 1
 
     def __post_init__(self) -> None:
         _check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -151,6 +153,8 @@ class ImpactSettings:
                f"a multiple of field_interval_us ({self.field_interval * 1e6:g})")
         _check("max_dt_us", self.max_dt * 1e6, 0 < self.max_dt <= self.output_interval,
                "(0, output_interval]")
+        _check("subcycle", self.subcycle,
+               isinstance(self.subcycle, int) and 1 <= self.subcycle <= 64, "integer in [1, 64]")
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -202,7 +206,7 @@ def prestretched_engine(mesh, materials: Mapping[str, Mapping[str, Any]],
     pinned = (1,) if "symmetry_x" in sets else (0, 1)
     bcs.append(NodalBC(np.array([_axis_end_node(mesh)]), pinned))
     eng = Engine(mesh, build_parts(mesh, materials, settings.formulation), bcs=bcs,
-                 max_dt=settings.max_dt)
+                 max_dt=settings.max_dt, subcycle=settings.subcycle)
     if settings.prestretch == 0.0:  # stress-free reference: nothing to relax
         return eng, RelaxResult(0, 0.0, 0.0)
     eng.x[:] = mesh.nodes * np.array([lam**-0.5, lam**-0.5, lam])
@@ -445,9 +449,10 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
     run = RunSettings(end_time=settings.end_time, output_interval=settings.output_interval,
                       field_times=fields, energy_tolerance=settings.energy_tolerance,
                       progress=False)
-    wall1 = time.perf_counter()
+    wall1, updates0 = time.perf_counter(), eng.element_updates
     ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval)
     wall = time.perf_counter() - wall1
+    updates = eng.element_updates - updates0
     factor = full_model_factor(mesh)
     ds = ds.assign(trajectory(ds, settings.sample_rate, contact_y, factor))
     ds = ds.assign(midspan_history(mesh, ds))
@@ -488,6 +493,7 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
         "dynamic_cycles": cycles, "wall_time_s": wall,
         "total_wall_time_s": time.perf_counter() - wall0,
         "ns_per_element_cycle": 1e9 * wall / max(cycles * ne, 1),
+        "element_updates": updates, "ns_per_element_update": 1e9 * wall / max(updates, 1),
         **fattrs})
     try:
         ds.attrs.update({f"{k}_duration_s": v for k, v in phases(ds).durations.items()})

@@ -72,7 +72,8 @@ class _Recorder:
         if self.strain_rate is not None:
             self.strain_rate.sample(eng.t, eng.x)
         self.take_fields()
-        if t < self.next_out - 1e-12 * self.settings.end_time:
+        # rows only where every node and element is at one time (subcycling: macro times)
+        if not eng.synchronized or t < self.next_out - 1e-12 * self.settings.end_time:
             return
         self.next_out += self.settings.output_interval
         e = _energies(eng)

@@ -17,10 +17,27 @@ pass of every cycle (LS-DYNA's DT2MS < 0 with MS1ST = 0), so elements that stiff
 as they deform keep the step at the target instead of dragging it down. A mass raised at a
 moving node carries kinetic energy no force did work for: it is booked in
 ``mass_scaling_work``, which the energy balance counts with the external work.
+
+Subcycling (``subcycle = N > 1``; the nodal partition of Belytschko, Yen & Mullen 1979,
+LS-DYNA's subcycling in spirit). Small nodes: those of elements whose reference step is below
+N x the smallest one (the thin pia), of contact pairs and of moving boundary conditions; the
+other nodes are large. Elements with a small node are computed every cycle; the rest, whose
+nodes are all large, every N cycles. Small nodes are kicked every cycle with the small step;
+large nodes once per macro step H = N dt (central difference on their own clock: the kick
+(H_prev + H_next) / 2 at the macro time, then a constant velocity, so their positions between
+macro times are the linear interpolation the small elements need). A macro step is fixed when
+it opens: N x the small step, which is bounded by the small elements' step and by 1 / N of the
+step of every element that has a large node; if the small elements' step falls during it, the
+remaining time is split into more, shorter small steps, so the large nodes' step stays the one
+their kick assumed. Energies are consistent only at macro times (``synchronized``), where every
+node and element is at the same time. It adds a time-discretisation error that vanishes with
+the step (at second order without bulk viscosity: tests/test_solver_subcycling.py), so it is an
+option whose effect on the study's outputs is measured (docs/performance.md), not a default.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -41,6 +58,9 @@ from cordsim.solver.model import MeshLike, NodalBC, PartSpec, check_engine_contr
 _PROBE_SHEAR = 1e-6
 #: time step of that probe: short enough to give the instantaneous (unrelaxed) modulus
 _PROBE_DT = 1e-12
+#: subcycling: a small step may exceed the small elements' fresh stable step by this fraction
+#: (within the 1 - dt_safety margin) before the macro step is split into more small steps
+_SUBSTEP_SLACK = 0.01
 
 
 def shear_modulus(material) -> float:
@@ -60,6 +80,8 @@ class PartData:
     elems: np.ndarray
     state: object
     controls: ElementControls
+    #: elems[:n_fast] run every cycle, elems[n_fast:] once per macro step (subcycling)
+    n_fast: int = 0
 
 
 class Engine:
@@ -70,11 +92,18 @@ class Engine:
                  gravity: Sequence[float] | None = None, dt_safety: float = 0.9,
                  bulk_q1: float = 1.5, bulk_q2: float = 0.06,
                  target_dt: float | None = None, dynamic_mass_scaling: bool = False,
-                 max_dt: float | None = None, min_elements_per_thread: int = 1000) -> None:
+                 max_dt: float | None = None, subcycle: int = 1,
+                 min_elements_per_thread: int = 1000) -> None:
         check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt)
         if dynamic_mass_scaling and target_dt is None:
             raise ValueError("dynamic_mass_scaling = True needs a target_dt; allowed: a "
                              "target_dt in s, or dynamic_mass_scaling = False")
+        if not (isinstance(subcycle, (int, np.integer)) and 1 <= subcycle <= 64):
+            raise ValueError(f"subcycle = {subcycle!r}; allowed: an integer in [1, 64]")
+        if subcycle > 1 and dynamic_mass_scaling:
+            raise ValueError("subcycle > 1 with dynamic_mass_scaling = True; allowed: one of "
+                             "them (a mass raised mid-interval has no consistent large-node kick)")
+        self.subcycle = int(subcycle)
         self.target_dt = target_dt
         self.dynamic_mass_scaling = bool(dynamic_mass_scaling)
         # an upper bound on the step (None: the stable step alone): a soft model whose stable
@@ -120,7 +149,8 @@ class Engine:
             elems = np.flatnonzero(self.part_of == p_idx).astype(np.int64)
             n_points = elems.size * (8 if spec.formulation == "full" else 1)
             ctl = ElementControls(float(spec.material.density), bulk_q1, bulk_q2)
-            self.parts.append(PartData(name, spec, elems, spec.material.new_state(n_points), ctl))
+            self.parts.append(PartData(name, spec, elems, spec.material.new_state(n_points), ctl,
+                                       elems.size))
             self.density[elems] = spec.material.density
             if spec.formulation == "reduced":
                 G = shear_modulus(spec.material)
@@ -158,6 +188,15 @@ class Engine:
         self.free = np.ones((n_nodes, 3), dtype=bool)
         for bc in self.bcs:
             self.free[np.ix_(bc.nodes, bc.components)] = False
+        # subcycling: built at the first subcycled cycle (contacts are often added late)
+        self.small_node: np.ndarray | None = None
+        self.fast_elems = np.arange(ne)
+        self.large_elems = np.arange(0)  # elements with a large node (bound the macro step)
+        self.synchronized = True
+        self.element_updates = 0  # element kernel evaluations (the cost subcycling cuts)
+        self._t_macro = 0.0  # when the last macro step opened
+        self._macro_next = 0.0  # the length of the open one, and when it closes
+        self._t_macro_end = 0.0
 
     def _element_dt0(self, elems: np.ndarray, c0: float) -> np.ndarray:
         """Reference L_e / c0 for ``elems`` (initial step and mass scaling)."""
@@ -210,25 +249,64 @@ class Engine:
             kernel = reduced_cycle if cached else reduced_cycle_uncached
             kernel(*common, self.B, self.V0, self.gamma, self.hg_stiffness, self.out)
 
-    def element_pass(self, dt_mat: float, dt_prev: float) -> float:
-        """Run every part's element kernel at the current x (``numba.get_num_threads()``
-        threads, each on its own slice of elements); return the next stable step."""
+    def _run_elements(self, fast: bool, dt_mat: float, dt_prev: float) -> None:
+        """Element kernels of every part's every-cycle (``fast``) or macro-step elements at the
+        current x (``numba.get_num_threads()`` threads, each on its own slice)."""
         threads = numba.get_num_threads()
         for p in self.parts:
-            n = p.elems.size
+            lo, hi = (0, p.n_fast) if fast else (p.n_fast, p.elems.size)
+            n = hi - lo
+            self.element_updates += n
+            if n == 0:
+                continue
             if threads == 1 or n < self.min_elements_per_thread * threads:
-                self._part_slice(p, 0, n, dt_mat, dt_prev)
+                self._part_slice(p, lo, hi, dt_mat, dt_prev)
                 continue
             if self._pool is None or self._pool._max_workers != threads:
                 self._pool = ThreadPoolExecutor(threads)
-            bounds = np.linspace(0, n, threads + 1).astype(int)
+            bounds = np.linspace(lo, hi, threads + 1).astype(int)
             jobs = [self._pool.submit(self._part_slice, p, int(a), int(b), dt_mat, dt_prev)
                     for a, b in zip(bounds[:-1], bounds[1:])]
             for job in jobs:
                 job.result()
+
+    def element_pass(self, dt_mat: float, dt_prev: float) -> float:
+        """Run every element's kernel at the current x; return the next stable step."""
+        self._run_elements(True, dt_mat, dt_prev)
+        self._run_elements(False, dt_mat, dt_prev)
         self._check_elements()
         gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
         return min(self.dt_safety * float(np.min(self.out.dt)), self.max_dt)
+
+    def _partition(self) -> None:
+        """Split nodes into small and large, and order each part's elements every-cycle first
+        (its material state permuted alike), for subcycling (module docstring)."""
+        dt0 = np.empty(self.hexes.shape[0])
+        for p in self.parts:
+            dt0[p.elems] = self._element_dt0(p.elems, p.spec.material.wave_speed0) * np.sqrt(
+                self.mass_scale[p.elems])
+        small = np.zeros(self.X.shape[0], dtype=bool)
+        small[self.hexes[dt0 < self.subcycle * dt0.min()]] = True
+        for pair in self.contacts:
+            small[pair.node_ids] = True
+        for bc in self.bcs:
+            if bc.kind != "fixed":
+                small[bc.nodes] = True
+        has_small = small[self.hexes].any(axis=1)
+        for p in self.parts:
+            order = np.argsort(~has_small[p.elems], kind="stable")
+            per = 8 if p.spec.formulation == "full" else 1
+            points = (per * order[:, None] + np.arange(per)[None, :]).ravel()
+            for arr in p.state:
+                if arr.shape[-1] != points.size:
+                    raise ValueError(f"part {p.name!r}: a material state array of shape "
+                                     f"{arr.shape} is not indexed by point last")
+                arr[...] = arr[..., points]
+            p.elems = p.elems[order]
+            p.n_fast = int(np.count_nonzero(has_small[p.elems]))
+        self.small_node = small
+        self.fast_elems = np.flatnonzero(has_small)
+        self.large_elems = np.flatnonzero(~small[self.hexes].all(axis=1))
 
     def _check_elements(self) -> None:
         bad = np.flatnonzero(self.out.status)
@@ -261,35 +339,81 @@ class Engine:
                 self.v[np.ix_(bc.nodes, bc.components)] = (
                     0.0 if bc.kind == "fixed" else bc.function(self.t))
 
+    def _macro_step(self, sub: bool, dt_fast: float) -> float:
+        """Open a macro step at t_n; return its first small step."""
+        n = self.subcycle if sub else 1
+        dt_large = (self.dt_safety * float(np.min(self.out.dt[self.large_elems]))
+                    if self.large_elems.size else np.inf)
+        dt_next = min(dt_fast, dt_large / n)
+        self._macro_next = n * dt_next
+        self._t_macro_end = self.t + self._macro_next
+        return dt_next
+
+    def _substep(self, dt_fast: float) -> float:
+        """The next small step inside the open macro step: the remaining time in equal steps
+        no longer than ``dt_fast`` (normally the one the macro step opened with), give or take
+        ``_SUBSTEP_SLACK`` of it (a step lagging the element pass by one cycle, as the
+        unsubcycled engine's always does)."""
+        remaining = self._t_macro_end - self.t
+        return remaining / math.ceil(remaining / dt_fast * (1.0 - _SUBSTEP_SLACK))
+
+    def _node_steps(self, dt_n: float, moved: float, macro: bool, since: float):
+        """Kick length and work span of every node this cycle: (dt_n, moved) for all without
+        subcycling; large nodes get their macro-step values at macro times and 0 between."""
+        if self.small_node is None:
+            return dt_n, moved
+        large_kick = 0.5 * (since + self._macro_next) if macro else 0.0
+        kick = np.where(self.small_node, dt_n, large_kick)[:, None]
+        span = np.where(self.small_node, moved, since if macro else 0.0)[:, None]
+        return kick, span
+
     def cycle(self, dt_mat: float | None = None, damp=None) -> float:
         """Advance one step; ``dt_mat`` overrides the material step (np.inf: relaxed law);
-        ``damp(v_new)`` may modify v_{n+1/2} before the BCs (dynamic relaxation). Returns dt."""
+        ``damp(v_new)`` may modify v_{n+1/2} before the BCs (dynamic relaxation); either turns
+        subcycling off for the cycle. Returns dt."""
         if self.cycles == 0:
             self._initial_bc_velocity()
+        sub = self.subcycle > 1 and dt_mat is None and damp is None
+        if sub and self.small_node is None:
+            self._partition()
         dt_prev = self.dt_half
-        dt_next = self.element_pass(dt_prev if dt_mat is None else dt_mat,
-                                    dt_prev if self.cycles else 0.0)
+        moved = dt_prev if self.cycles else 0.0  # the step that brought x to t_n
+        self._run_elements(True, dt_prev if dt_mat is None else dt_mat, moved)
+        dt_fast = min(self.dt_safety * float(np.min(self.out.dt[self.fast_elems])), self.max_dt)
+        macro = (not sub or self.cycles == 0  # a (re)started clock opens a macro step
+                 or self._t_macro_end - self.t <= 1e-6 * dt_prev)
+        since = self.t - self._t_macro if self.cycles else 0.0  # the last macro step's length
+        if macro:
+            self._run_elements(False, since if dt_mat is None else dt_mat, since)
+            self._t_macro = self.t
+        self._check_elements()
+        gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
+        dt_next = self._macro_step(sub, dt_fast) if macro else self._substep(dt_fast)
         if not np.isfinite(dt_next) or dt_next <= 0.0:
             raise SimulationError(f"stable time step {dt_next!r} s is not positive",
                                   time=self.t)
         if self.dynamic_mass_scaling:
             self._raise_mass()
         dt_n = 0.5 * (dt_prev + dt_next) if self.cycles else 0.5 * dt_next
+        kick, span = self._node_steps(dt_n, moved, macro, since)
         f_ext = self.gravity_force.copy()
         for pair in self.contacts:
             pair.apply(self.x, self.v, self.mass, dt_next, f_ext)
         self.f_ext = f_ext
-        v_new = self.v + dt_n * (f_ext - self.f_int) / self.mass[:, None]
+        v_new = self.v + kick * (f_ext - self.f_int) / self.mass[:, None]
         if damp is not None:
             damp(v_new)
         self.apply_bcs(v_new, dt_next)
-        f_applied = self.mass[:, None] * (v_new - self.v) / dt_n + self.f_int
+        kicked = np.asarray(kick) > 0.0  # large nodes between macro times keep their force
+        f_applied = np.where(kicked, self.mass[:, None] * (v_new - self.v)
+                             / np.where(kicked, kick, 1.0) + self.f_int, self.f_applied)
         if self.cycles:
-            self.external_work += 0.5 * dt_prev * float(np.sum((self.f_applied + f_applied)
-                                                               * self.v))
+            self.external_work += 0.5 * float(np.sum(span * (self.f_applied + f_applied)
+                                                     * self.v))
         self.f_applied = f_applied
         v_mid = 0.5 * (self.v + v_new) if self.cycles else self.v
         self.t_energy = self.t
+        self.synchronized = macro
         self.kinetic = 0.5 * float(np.sum(self.mass[:, None] * v_mid * v_mid))
         if not np.isfinite(self.kinetic):
             raise SimulationError("non-finite velocity", time=self.t)
