@@ -145,17 +145,18 @@ def fig10(runs: Mapping[str, xr.Dataset], members: Members, pia: Mapping[str, Ma
 
 def fig11(runs: Mapping[str, xr.Dataset], members: Members, pia: Mapping[str, Mapping],
           curves: Sequence[pd.DataFrame], reading: str) -> plt.Figure:
-    """One panel per pellet: trajectories at the paper's min / average / max velocities, with
-    any digitised trials."""
+    """One panel per pellet: trajectories at the paper's min / average / max velocities, from
+    first contact to separation at the experiment's 4,500 Hz (the free flight after it would set
+    the scale), with any digitised trials."""
     measured = experimental_trials(curves)
     fig, axes = _panels(len(members))
     for ax, (pellet, pairs) in zip(axes, sorted(members.items())):
         for t, d in measured.get(pellet, []):
             ax.plot(1e3 * t, 1e3 * d, color="0.6", lw=0.8)
         for variant, run in pairs:
-            ds = runs[run]
-            ax.plot(1e3 * ds.time_from_contact, 1e3 * ds.pellet_displacement,
-                    label=f"{variant}: {ds.attrs['pellet_velocity']:.2f} m/s")
+            t, d = run_trial(runs[run])
+            ax.plot(1e3 * t, 1e3 * d,
+                    label=f"{variant}: {runs[run].attrs['pellet_velocity']:.2f} m/s")
         ax.set_title(f"Pellet {pellet}")
         ax.set_xlabel("time from first contact (ms)")
         ax.set_ylabel("pellet displacement (mm)")
