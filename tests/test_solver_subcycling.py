@@ -1,9 +1,10 @@
 """Subcycling (``Engine(subcycle=N)``): the partition, exact rigid motion, second-order
 convergence to the unsubcycled solution, and an energy balance that closes at macro times.
 
-The model: a 2 x 2 x 5 column of 1 mm hexes, fixed at z = 0 (symmetry planes x = 0, y = 0,
-z = 0) with a 0.1 mm skin on top that is 100x stiffer, so the skin's step is ~1/30 of the
-column's (the pia on the cord, exaggerated). It starts in its first axial mode,
+The model: a 2 x 2 x 5 column of hexes (1 mm; the fourth layer 0.9 mm), fixed at z = 0
+(symmetry planes x = 0, y = 0, z = 0), whose top layer is a 0.1 mm skin 100x stiffer, so the
+skin's step is 1/90 of the column's (10x thinner, 10x the wave speed: the pia on the cord,
+exaggerated). It starts in its first axial mode,
 v_z = v0 sin(pi z / 2 L), and vibrates freely."""
 
 from __future__ import annotations
