@@ -123,6 +123,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
                                # pellet move a node 10-20% of an element per step (pia: ~1 us)
   subcycle: 1                  # 1: off. N > 1: cord elements away from the pia step N x the pia's
                                # step (an option; its effect is measured in docs/performance.md)
+  end_at: end_time             # end_time | max_deformation (stop one field interval after the
+                               # pellet turns back: all a mesh-convergence run needs)
 
 # The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
 studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in
@@ -132,6 +134,10 @@ studies:                       # issue 8: the impact studies, every pellet of im
              impact_h0.8_t0.13_quarter]        # fine to coarse (Celik et al. 2008 order)
     safety_factor: 1.25        # Celik et al. (2008): Fs = 1.25 for three or more grids
     asymptotic_tolerance: 0.1  # in the asymptotic range when |GCI_32 / (r21^p GCI_21) - 1| <= 0.1
+    impact:                    # impact keys these runs override (the same on all three meshes):
+      end_at: max_deformation  # the extrapolated quantities peak by then (~2.5 ms of the 25)
+      subcycle: 3              # measured at 0.8 mm: maximum deformation within 0.005%, compression
+                               # within 0.13% of the unsubcycled runs (docs/performance.md)
   velocity:                    # Fig. 11: each pellet at the paper's velocity table values
     levels: [min, average, max]   # columns of data/paper/velocities.csv
   pia:                         # paper: thickness 0, 0.13, 0.20, 0.27 mm and a linear elastic pia

@@ -245,13 +245,19 @@ def test_quarter_model_matches_full_model(materials):
     assert np.abs(traj["quarter"][:n] - traj["full"][:n]).max() < 0.002 * depth
 
 
-def test_fig12_rate_window_ends_at_separation(mesh, materials):
-    """Pellet III through rebound and separation (10 ms): the Fig. 12 rate is maximised over the
+@pytest.fixture(scope="module")
+def through_separation(mesh, materials):
+    """Pellet III through rebound and separation (10 ms), and its settings."""
+    settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3)
+    return settings, impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), settings)
+
+
+def test_fig12_rate_window_ends_at_separation(through_separation):
+    """Pellet III through rebound and separation: the Fig. 12 rate is maximised over the
     contact only, so its window ends at the first field frame at or after the first force-free
     history row past the peak (one field interval at most after it), and it is nowhere above
     the whole record's sampled rate (same samples, fewer of them)."""
-    settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3)
-    ds = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), settings)
+    settings, ds = through_separation
     assert ds.attrs["pellet_separated"]
     peak = int(np.argmax(ds.pellet_displacement.values))
     t_sep = ds.time.values[peak + np.flatnonzero(ds.pellet_force.values[peak:] <= 0.0)[0]]
@@ -259,6 +265,32 @@ def test_fig12_rate_window_ends_at_separation(mesh, materials):
     assert t_sep <= end <= t_sep + settings.field_interval + 2e-6 and end < 0.9 * 10e-3
     contact, whole = ds.max_contact_strain_rate.values, ds.max_sampled_strain_rate.values
     assert np.all(contact <= whole * (1 + 1e-12)) and np.any(contact < whole)
+
+
+def test_run_ended_past_max_deformation_keeps_its_peaks(through_separation, mesh, materials):
+    """``end_at: max_deformation`` ends the same run one field interval after the pellet turns
+    back: it is the full run's prefix (same cycles, bit for bit), so its maximum deformation and
+    maximum compression are the full run's exactly, at a fraction of the cycles."""
+    settings, full = through_separation
+    short_settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3,
+                                           end_at="max_deformation")
+    short = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), short_settings)
+    n = short.sizes["time"]
+    np.testing.assert_array_equal(short.pellet_displacement.values,
+                                  full.pellet_displacement.values[:n])
+    for key in ("max_deformation_m", "max_transverse_compression"):
+        assert short.attrs[key] == full.attrs[key]
+    # the end: the first row one field interval past the first contact row moving away
+    vy = full.body_velocity.values[:, 0, 1]
+    turned = np.flatnonzero((full.contact_force.values[:, 0, 1] != 0) & (vy > 0))[0]
+    t = full.time.values
+    assert t[n - 1] >= t[turned] + settings.field_interval > t[n - 2]
+    assert short.attrs["dynamic_cycles"] < 0.5 * full.attrs["dynamic_cycles"]
+    assert short.attrs["setting_end_at"] == "max_deformation"
+    assert not short.attrs["pellet_separated"]
+    with pytest.raises(ValueError, match="end_at = 'peak' is out of range; allowed: end_time, "
+                                         "max_deformation"):
+        impact.ImpactSettings(end_at="peak")
 
 
 def test_run_impact_reports_the_sampled_rate_and_its_cost(mesh, materials):

@@ -74,6 +74,22 @@ def test_plan_reuses_validation_runs_and_varies_one_thing_each(config):
     assert sp.pia["I_pia_linear"] == {"model": "linear_elastic", "thickness_mm": 0.13}
 
 
+def test_convergence_overrides_apply_to_the_whole_triplet_only(config):
+    # an earlier end and subcycling change what a run computes: the 0.8 mm member is then a run
+    # of its own (not the validation run), and the three meshes carry the same overrides
+    overrides = {"end_at": "max_deformation", "subcycle": 3}
+    studies = {**STUDIES, "mesh_convergence": {**STUDIES["mesh_convergence"],
+                                               "impact": overrides}}
+    validation, sp = _plan(config, studies)
+    assert sp.members["mesh_convergence"]["II"] == [
+        ("h0.2", "II_mesh_h0.2"), ("h0.4", "II_mesh_h0.4"), ("h0.8", "II_mesh_h0.8")]
+    base = validation["II_overstress"]["section"]
+    for _, run in sp.members["mesh_convergence"]["II"]:
+        assert sp.runs[run]["section"] == {**base, **overrides}
+    assert sp.runs["II_velocity_max"]["section"]["end_at"] == base["end_at"] == "end_time"
+    assert len(sp.runs) == 30  # the three 0.8 mm members are new runs
+
+
 def test_plan_is_independent_of_config_key_order(config):
     # a config overlay reorders the keys it touches; Snakemake compares params in key order, so
     # a study run must come out the same (same names, same params, keys in the same order)
@@ -314,8 +330,9 @@ def test_impact_run_resources_scale_with_the_mesh():
     def cost(h):
         return impact_run_resources({"element_size_mm": h})
 
-    assert cost(0.8) == {"mem_mb": 1120, "runtime": 60}
-    assert cost(0.2) == {"mem_mb": 1000 + 12_000 * 64 // 100, "runtime": 60 * 256}
+    assert cost(0.8) == {"threads": 1, "mem_mb": 1120, "runtime": 60}
+    assert cost(0.4)["threads"] == 1  # 96,000 elements
+    assert cost(0.2) == {"threads": 2, "mem_mb": 1000 + 12_000 * 64 // 100, "runtime": 60 * 256}
     assert cost(1.5)["runtime"] == 10  # floor: a job is never given less than 10 min
     with pytest.raises(ValueError, match="element_size_mm = 0 is invalid"):
         cost(0)

@@ -2,7 +2,8 @@
 
 * :func:`plan`: the runs each study needs, as variants of the validation runs (same spec shape
   as :func:`cordsim.scenarios.impact.plan`, plus the mesh). A variant identical to a validation
-  run (the 0.8 mm mesh of the convergence triplet, the 0.13 mm Ogden pia) *is* that run: it is
+  run (the 0.13 mm Ogden pia; the 0.8 mm mesh of the convergence triplet unless the study's
+  ``impact:`` overrides -- an earlier end, subcycling -- set it apart) *is* that run: it is
   named, never run twice. Study runs are ``<pellet>_<study>_<variant>`` (``I_mesh_h0.4``,
   ``I_velocity_min``, ``I_pia_t0.27``, ``I_pia_linear``).
 * :func:`richardson_rows`, :func:`velocity_rows`, :func:`pia_rows`: the study tables from the
@@ -74,6 +75,7 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     _check("reading", reading, bool(base), f"a reading of the validation runs "
            f"{sorted({s['reading'] for s in validation.values()})}")
     conv = studies["mesh_convergence"]["meshes"]
+    conv_section = dict(studies["mesh_convergence"].get("impact", {}))
     pia_meshes = studies["pia"]["meshes"]
     for key, names in (("mesh_convergence.meshes", conv), ("pia.meshes", pia_meshes)):
         for name in names:
@@ -109,7 +111,7 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     for pellet, (_, spec) in sorted(base.items()):
         for mesh in conv:
             add("mesh_convergence", pellet, f"h{meshes[mesh]['element_size_mm']:g}",
-                _variant(spec, mesh=mesh, meshes=meshes))
+                _variant(spec, mesh=mesh, meshes=meshes, section=conv_section))
         for level in levels:
             add("velocity", pellet, level, _variant(
                 spec, velocity=float(by_pellet.loc[pellet, VELOCITY_LEVELS[level]]), meshes=meshes))
@@ -122,12 +124,15 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
 
 def _variant(spec: Mapping[str, Any], meshes: Mapping[str, Mapping[str, Any]],
              mesh: str | None = None, velocity: float | None = None,
-             pia: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """``spec`` with another mesh, pellet velocity or pia material; a mesh without pia gets no
-    pia material (so a pia value change cannot rerun it). Mappings come back with sorted keys:
+             pia: Mapping[str, Any] | None = None,
+             section: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """``spec`` with another mesh, pellet velocity, pia material or ``impact:`` section values
+    (``section``); a mesh without pia gets no pia material (so a pia value change cannot rerun
+    it). Mappings come back with sorted keys:
     Snakemake compares params in key order, and a config overlay reorders the keys it touches,
     so an unsorted variant would rerun after an overlay that changes none of its values."""
-    section = {**spec["section"], **({} if velocity is None else {"velocity_m_s": velocity})}
+    section = {**spec["section"], **(section or {}),
+               **({} if velocity is None else {"velocity_m_s": velocity})}
     materials = {**spec["materials"], **({} if pia is None else {"pia": dict(pia)})}
     if meshes[mesh or spec["mesh"]]["pia_thickness_mm"] == 0:
         materials = {k: v for k, v in materials.items() if k != "pia"}
@@ -159,15 +164,21 @@ def _sorted(value: Any) -> Any:
 REFERENCE_RUN = {"element_size_mm": 0.8, "n_elements": 12_000, "minutes": 30.0}
 
 
+#: elements from which an impact run takes two threads (the 0.2 mm quarter model, ~0.7 M: on the
+#: 2-core machine it would otherwise hold one core for hours while the other idles)
+TWO_THREADS_FROM = 300_000
+
+
 def impact_run_resources(mesh: Mapping[str, Any]) -> dict[str, int]:
-    """``mem_mb`` and ``runtime`` (minutes, a 2x margin) for an impact run on ``mesh`` (its
-    catalogue entry, ``element_size_mm`` among its keys; :data:`REFERENCE_RUN` scaled by h^-3 and
-    h^-4)."""
+    """``threads``, ``mem_mb`` and ``runtime`` (minutes, a 2x margin) for an impact run on
+    ``mesh`` (its catalogue entry, ``element_size_mm`` among its keys; :data:`REFERENCE_RUN`
+    scaled by h^-3 and h^-4)."""
     element_size_mm = mesh["element_size_mm"]
     _check("element_size_mm", element_size_mm, element_size_mm > 0, "> 0")
     scale = REFERENCE_RUN["element_size_mm"] / element_size_mm
     n = REFERENCE_RUN["n_elements"] * scale**3
-    return {"mem_mb": int(math.ceil(1000 + 0.01 * n)),
+    return {"threads": 2 if n >= TWO_THREADS_FROM else 1,
+            "mem_mb": int(math.ceil(1000 + 0.01 * n)),
             "runtime": int(math.ceil(max(10.0, 2 * REFERENCE_RUN["minutes"] * scale**4)))}
 
 

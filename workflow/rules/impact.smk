@@ -52,7 +52,7 @@ rule impact_run:
         "results/logs/impact/{run}.log",
     benchmark:
         "results/benchmarks/impact/{run}.tsv"
-    threads: 1
+    threads: lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["threads"]
     resources:  # by the run's mesh: a 0.2 mm run costs ~256x a 0.8 mm one
         mem_mb=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["mem_mb"],
         runtime=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["runtime"],

@@ -265,6 +265,7 @@ properties:
       strain_rate_interval_us: {type: number, exclusiveMinimum: 0, maximum: 500000}
       max_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
       subcycle: {type: integer, minimum: 1, maximum: 64}
+      end_at: {enum: [end_time, max_deformation]}
   figures:
     type: object
     additionalProperties: false
@@ -482,6 +483,13 @@ properties:
             description: three impact meshes, fine to coarse
           safety_factor: {type: number, minimum: 1, maximum: 3}
           asymptotic_tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          impact:
+            type: object
+            additionalProperties: false
+            description: impact keys the convergence runs override, on every mesh alike
+            properties:
+              end_at: {enum: [end_time, max_deformation]}
+              subcycle: {type: integer, minimum: 1, maximum: 64}
       velocity:
         type: object
         additionalProperties: false

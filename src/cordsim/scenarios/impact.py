@@ -5,7 +5,8 @@ pre-stretch); it is stretched 8% (engineering) along z by a prescribed displacem
 node set and relaxed -- the experiment's 60 s wait, longer than every Prony time, reached as the
 relaxed equilibrium (:func:`cordsim.solver.relax.relax`, all histories decayed); then a 7 g rigid
 pellet with a flat, filleted face strikes mid-span from +y at 4.5 m/s with friction 0.1, and the
-run continues through loading, rebound and unloading to ``end_time``.
+run continues through loading, rebound and unloading to ``end_time`` (or, with ``end_at:
+max_deformation``, to just past the deformation peak).
 
 Stages, each a function so tests can check one at a time:
 
@@ -30,7 +31,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -90,6 +91,10 @@ class Pellet:
         return math.sqrt(self.face_area / math.pi)
 
 
+#: how an impact run ends (ImpactSettings.end_at)
+END_AT = ("end_time", "max_deformation")
+
+
 @dataclass(frozen=True)
 class ImpactSettings:
     """Everything but the pellet (SI). ``prestretch``: engineering axial strain; ``gap``: pellet
@@ -101,7 +106,10 @@ class ImpactSettings:
     on the time step (the pia-free model's cord alone allows ~35 us, in which the pellet moves a
     node 10-20% of an element and the penalty contact loses energy; the pia models step at
     ~1 us and never reach it); ``subcycle``: the engine's subcycling factor (1: off; N > 1: the
-    cord away from the pia steps N x the pia's step, :class:`cordsim.solver.engine.Engine`)."""
+    cord away from the pia steps N x the pia's step, :class:`cordsim.solver.engine.Engine`);
+    ``end_at``: ``end_time`` (through rebound and unloading) or ``max_deformation`` (a
+    termination sensor: the run ends one field interval after the pellet turns back,
+    :func:`past_max_deformation`; the mesh-convergence runs, which need nothing later)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -121,6 +129,7 @@ class ImpactSettings:
     strain_rate_interval: float = 100e-6
     max_dt: float = 2e-6
     subcycle: int = 1
+    end_at: str = "end_time"
 
     def __post_init__(self) -> None:
         _check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -155,6 +164,7 @@ class ImpactSettings:
                "(0, output_interval]")
         _check("subcycle", self.subcycle,
                isinstance(self.subcycle, int) and 1 <= self.subcycle <= 64, "integer in [1, 64]")
+        _check("end_at", self.end_at, self.end_at in END_AT, ", ".join(END_AT))
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -252,6 +262,22 @@ def _first_contact(ds: xr.Dataset) -> int:
     if hit[0] == 0:
         raise RuntimeError("impact: the pellet touches the cord at t = 0; gap_mm must be > 0")
     return int(hit[0])
+
+
+def past_max_deformation(field_interval: float) -> Callable[[Mapping[str, Any]], bool]:
+    """Termination sensor for :func:`cordsim.solver.dynamics.run_dynamic`: true at the first
+    history row at least ``field_interval`` after the first row where the pellet (body 0), in
+    contact, moves away from the cord. The deformation peaks between that row and the one before
+    it, and afterwards the pellet rises until it separates (gravity would need ~0.1 s to turn
+    it back), so the rows' maximum is the full run's; the margin puts a field frame after the
+    peak (the mid-span compression is read from those)."""
+    turned: list[float] = []
+
+    def stop(row: Mapping[str, Any]) -> bool:
+        if not turned and row["contact_force"][0][1] != 0.0 and row["body_velocity"][0][1] > 0.0:
+            turned.append(row["time"])
+        return bool(turned) and row["time"] >= turned[0] + field_interval
+    return stop
 
 
 def trajectory(ds: xr.Dataset, sample_rate: float, contact_y: float, force_factor: float = 1.0
@@ -450,7 +476,9 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
                       field_times=fields, energy_tolerance=settings.energy_tolerance,
                       progress=False)
     wall1, updates0 = time.perf_counter(), eng.element_updates
-    ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval)
+    stop = (past_max_deformation(settings.field_interval)
+            if settings.end_at == "max_deformation" else None)
+    ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval, stop=stop)
     wall = time.perf_counter() - wall1
     updates = eng.element_updates - updates0
     factor = full_model_factor(mesh)

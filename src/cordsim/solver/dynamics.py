@@ -1,5 +1,6 @@
-"""The dynamic stage: cycle the engine to ``end_time``, record histories at the output rate and
-fields at chosen times, check the energy balance, and return an :class:`xarray.Dataset`.
+"""The dynamic stage: cycle the engine to ``end_time`` (or until a ``stop`` condition holds),
+record histories at the output rate and fields at chosen times, check the energy balance, and
+return an :class:`xarray.Dataset`.
 
 Energy bookkeeping (J, deformable body): internal = integrated stress power per part (includes
 bulk viscosity), stored = the laws' w integrated over the reference volume, viscous dissipation =
@@ -7,8 +8,8 @@ internal - stored, hourglass = the spring energy of the reduced elements, extern
 everything that is not internal force (gravity, contact forces on the nodes, BC reactions).
 balance error = kinetic + internal + hourglass - external work - mass-scaling work (the kinetic
 energy of mass added during the run, :class:`cordsim.solver.engine.Engine`) - (its value at
-t = 0). Contact and
-friction energies are those the contact pairs report (already inside the external work).
+t = 0). Contact and friction energies are those the contact pairs report (already inside the
+external work).
 History rows hold the energies and contact forces at t_n of the cycle that computed them; body
 positions and velocities are read after the bodies advanced (t_{n+1}); fields are written at the
 first t_{n+1} at or after each requested time. Each row also carries the cumulative contact
@@ -19,6 +20,9 @@ impulse and kick time (:class:`cordsim.solver.contact.ContactImpulse`), so
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -66,7 +70,8 @@ class _Recorder:
             self.field_times.pop(0)
             self.fields.append((eng.t, eng.x - eng.X))
 
-    def after_cycle(self) -> None:
+    def after_cycle(self) -> bool:
+        """Record what this cycle owes; True if it wrote a history row."""
         eng, t = self.eng, self.eng.t_energy
         self.impulse.update()
         if self.strain_rate is not None:
@@ -74,7 +79,7 @@ class _Recorder:
         self.take_fields()
         # rows only where every node and element is at one time (subcycling: macro times)
         if not eng.synchronized or t < self.next_out - 1e-12 * self.settings.end_time:
-            return
+            return False
         self.next_out += self.settings.output_interval
         e = _energies(eng)
         total = (e["kinetic"] + float(np.sum(e["internal"])) + e["hourglass"] - e["external"]
@@ -98,12 +103,16 @@ class _Recorder:
         e["body_velocity"] = [np.array(b.velocity, dtype=float) for b in eng.bodies]
         e["time"], e["dt"] = t, eng.dt_half
         self.rows.append(e)
+        return True
 
 
-def run_dynamic(eng: Engine, settings: RunSettings,
-                strain_rate_interval: float | None = None) -> xr.Dataset:
+def run_dynamic(eng: Engine, settings: RunSettings, strain_rate_interval: float | None = None,
+                stop: Callable[[Mapping[str, Any]], bool] | None = None) -> xr.Dataset:
     """Run the dynamic stage from the engine's current state; returns the results dataset.
-    ``strain_rate_interval`` (s): also record the sampled strain rate over that interval."""
+    ``strain_rate_interval`` (s): also record the sampled strain rate over that interval.
+    ``stop(row)``: called with each new history row (keys as the recorder's: ``time``,
+    ``body_velocity``, ``contact_force``, ...); True ends the run there, before ``end_time``
+    (a termination sensor)."""
     rec = _Recorder(eng, settings, strain_rate_interval)
     prog = Progress(settings.end_time, settings.progress, label="dynamic")
     c_start = eng.cycles
@@ -111,8 +120,10 @@ def run_dynamic(eng: Engine, settings: RunSettings,
         if eng.cycles - c_start >= settings.max_cycles:
             raise SimulationError(f"max_cycles = {settings.max_cycles} reached", time=eng.t)
         eng.cycle()
-        rec.after_cycle()
+        wrote = rec.after_cycle()
         prog.update(eng.cycles, eng.t)
+        if wrote and stop is not None and stop(rec.rows[-1]):
+            break
     prog.update(eng.cycles, eng.t, force=True)
     return to_dataset(eng, rec)
 
