@@ -16,9 +16,12 @@ from cordsim.materials.uniaxial import uniaxial_response
 from cordsim.mesh import MeshSpec
 from cordsim.mesh import build as build_mesh
 from cordsim.scenarios import impact, metrics
+from cordsim.scenarios.common import build_parts
 from cordsim.solver.boxmesh import box_mesh
 from cordsim.solver.dynamics import interval_mean_force, run_dynamic
+from cordsim.solver.engine import Engine
 from cordsim.solver.model import RunSettings
+from cordsim.solver.relax import restore
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0}
 PIA = {"model": "ogden", "mu_Pa": 42000.0, "alpha": 12.58, "nu": 0.49, "density_kg_m3": 1130.0}
@@ -291,6 +294,49 @@ def test_run_ended_past_max_deformation_keeps_its_peaks(through_separation, mesh
     with pytest.raises(ValueError, match="end_at = 'peak' is out of range; allowed: end_time, "
                                          "max_deformation"):
         impact.ImpactSettings(end_at="peak")
+
+
+def test_restored_relaxation_is_the_relaxed_run_bit_for_bit(mesh):
+    """Runs that differ only after the relaxation share one (:func:`impact.relaxed_state`):
+    a QLV cord (three Prony terms) restored from the relaxed positions gives the run that
+    relaxes itself bit for bit (every history row and attribute of the physics), since the
+    relaxed laws' state is a function of the deformation alone. A state of other materials or
+    settings is refused by its key, and effect state (damage: a maximum over the relaxation's
+    path) is refused."""
+    cord = {**CORD, "viscoelastic": {"reading": "overstress", "prony": [
+        {"G": 0.033, "beta_per_s": 2.0}, {"G": 0.296, "beta_per_s": 13.0},
+        {"G": 0.406, "beta_per_s": 406.0}]}}
+    mats = {"cord": cord, "pia": PIA}
+    settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=0.6e-3)
+    state = impact.relaxed_state(mesh, mats, settings)
+    assert state.attrs["relax_cycles"] > 0 and state.attrs["relax_residual"] < 1e-3
+    pellet = impact.Pellet("III", 78.5e-6)
+    own = impact.run_impact(mesh, mats, pellet, settings)
+    # the same run, started from the shared state
+    shared = impact.run_impact(mesh, mats, pellet, settings, relaxed_from=state)
+    assert shared.attrs["relax_restored"] and not own.attrs["relax_restored"]
+    for name in ("body_position", "internal_energy", "contact_force", "energy_balance_error",
+                 "max_principal_strain", "transverse_compression"):
+        np.testing.assert_array_equal(shared[name].values, own[name].values, err_msg=name)
+    for key in ("relax_cycles", "relax_residual", "prestretch_axial_force_N",
+                "max_deformation_m", "dynamic_cycles"):
+        assert shared.attrs[key] == own.attrs[key], key
+    # what acts after the relaxation is not part of its key; subcycling among it (the
+    # relaxation's damped cycles never subcycle): the same positions bit for bit
+    later = impact.ImpactSettings(relax_tolerance=1e-3, friction=0.3, subcycle=3,
+                                  end_at="max_deformation")
+    assert impact.relax_key("impact_h1.5", mats, settings) == impact.relax_key(
+        "impact_h1.5", mats, later)
+    np.testing.assert_array_equal(impact.relaxed_state(mesh, mats, later).x.values,
+                                  state.x.values)
+    with pytest.raises(ValueError, match=r"relaxed state \(relax_key\) = '[0-9a-f]{12}' is out "
+                                         "of range; allowed: [0-9a-f]{12}, a state relaxed"):
+        impact.prestretched_engine(mesh, {"cord": CORD, "pia": PIA}, settings, state)
+    damaged = {"cord": {**CORD, "damage": {"softening": 0.5, "energy_scale_Pa": 100.0,
+                                           "beta": 0.1}}, "pia": PIA}
+    eng = Engine(mesh, build_parts(mesh, damaged, "full"))
+    with pytest.raises(ValueError, match="part 'cord' carries W_max"):
+        restore(eng, state.x.values)
 
 
 def test_run_impact_reports_the_sampled_rate_and_its_cost(mesh, materials):

@@ -37,8 +37,8 @@ GCI_QUANTITIES = ("max_deformation_m", "max_transverse_compression")
 RESULT_ATTRS = ("max_deformation_m", "max_transverse_compression", "max_area_reduction_cord",
                 "peak_contact_force_N", "pia_fraction_strain_ge_0.20",
                 "pia_fraction_strain_ge_0.28", "pia_fraction_strain_ge_0.48")
-COST_ATTRS = ("n_elements", "dynamic_cycles", "wall_time_s", "total_wall_time_s",
-              "ns_per_element_cycle", "threads")
+COST_ATTRS = ("n_elements", "relax_cycles", "relax_wall_time_s", "dynamic_cycles",
+              "wall_time_s", "total_wall_time_s", "ns_per_element_cycle", "threads")
 _NEEDS_EXPERIMENT = "needs digitised Persson (2009) trajectories in data/experimental/impact"
 
 

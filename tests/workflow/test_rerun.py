@@ -29,11 +29,16 @@ IMPACT = {"impact_run": 2, "impact_figure": 5, "impact_qlv_reading": 1, "impact_
 INDENTATION = {"indentation_run": 2, "fig6": 1, "indentation_convergence": 1,
                "indentation_mass_scaling": 1, "indentation_reproduction": 1,
                "indentation_runs_table": 1}
-# The studies' impact runs (smoke: pellet I in the default reading): 2 finer meshes of the GCI
-# triplet (its coarse member is the validation run), 3 velocities, pia 0.2 / 0.27 mm (0.13 mm is
-# the validation run), the bare cord (0 mm: no pia material) and the linear elastic pia: 9 runs;
+# The studies' impact runs (smoke: pellet I in the default reading): the 3 meshes of the GCI
+# triplet (its impact overrides -- an end past the deformation peak, subcycling -- set even the
+# coarse member apart from the validation run), 3 velocities, pia 0.2 / 0.27 mm (0.13 mm is
+# the validation run), the bare cord (0 mm: no pia material) and the linear elastic pia: 10 runs;
 # then their tables and figures
-STUDY_RUNS = {"mesh": 2, "velocity": 3, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
+STUDY_RUNS = {"mesh": 3, "velocity": 3, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
+# Relaxed states (impact_relax): one per QLV reading for the validation runs, which the velocity
+# runs and the coarse convergence member share (they differ only after the relaxation), plus one
+# per other mesh or pia material
+STUDY_RELAX = {"mesh": 2, "velocity": 0, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
 STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_reproduction": 1}
 # The gap stage (smoke: impact pellets I and II, one candidate, two blind cases): its library and
 # virtual experiments read the cord and pia materials and the impact section, never indentation
@@ -42,9 +47,13 @@ GAP = {"gap_library_run": 22, "gap_virtual": 2, "gap_emulator_check": 1, "gap_di
        "gap_blind_summary": 1, "gap_paper": 1}
 
 
-def runs(*groups):
-    """impact_run jobs: the 2 validation runs plus the study runs of ``groups``."""
-    return {"impact_run": 2 + sum(STUDY_RUNS[g] for g in groups)}
+def runs(*groups, relax=True):
+    """impact_run jobs: the 2 validation runs plus the study runs of ``groups``; with ``relax``
+    also their relaxations (impact_relax jobs)."""
+    out = {"impact_run": 2 + sum(STUDY_RUNS[g] for g in groups)}
+    if relax:
+        out["impact_relax"] = 2 + sum(STUDY_RELAX[g] for g in groups)
+    return out
 
 
 @pytest.mark.parametrize(
@@ -65,19 +74,25 @@ def runs(*groups):
         ),
         (  # the linear elastic pia's modulus: its one run, the pia table, Fig. 10, the rows
             {"materials": {"pia_linear": {"E_Pa": 40.0e+6}}},
-            {"impact_run": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
-             **REPORT},
+            {"impact_relax": 1, "impact_run": 1, "study_table": 1, "study_figure": 1,
+             "study_reproduction": 1, **REPORT},
         ),
         (  # the pellet velocity: the impact case and the studies at the reported velocity --
-            # never the velocity study (the paper's table gives its velocities) or Figs 3, 11
+            # never the velocity study (the paper's table gives its velocities) or Figs 3, 11,
+            # nor a relaxation (the pellet arrives after it)
             {"impact": {"velocity_m_s": 4.0}},
-            {**IMPACT, **runs("mesh", "pia_ogden", "pia_bare", "pia_linear"),
+            {**IMPACT, **runs("mesh", "pia_ogden", "pia_bare", "pia_linear", relax=False),
              "study_richardson": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
              **GAP, **REPORT},
         ),
         (  # the GCI safety factor: the convergence table and the rows, no simulation
             {"studies": {"mesh_convergence": {"safety_factor": 1.5}}},
             {"study_richardson": 1, "study_reproduction": 1, **REPORT},
+        ),
+        (  # the convergence runs' subcycling: those runs and the convergence table only
+            {"studies": {"mesh_convergence": {"impact": {"subcycle": 2}}}},
+            {"impact_run": STUDY_RUNS["mesh"], "study_richardson": 1, "study_reproduction": 1,
+             **REPORT},
         ),
         (  # the indenter friction: the indentation case only
             {"indentation": {"model": {"indenter_friction": 0.2}}},

@@ -1,12 +1,14 @@
 # Impact stage (issue 6): the Persson et al. (2009) pellet impacts. Every run (pellets x both QLV
 # readings on the study mesh) is named by cordsim.scenarios.impact.plan as <pellet>_<reading>;
-# then the runs table (results, cost), the QLV reading comparison, Figs 7-9, 12, 13 and this
-# case's reproduction rows (from the default reading).
+# each starts from a relaxed pre-stretched state that every run of the same mesh, materials and
+# relaxation settings shares (rule impact_relax); then the runs table (results, cost), the QLV
+# reading comparison, Figs 7-9, 12, 13 and this case's reproduction rows (from the default
+# reading).
 
 import os
 
 from cordsim.experimental import find_files
-from cordsim.scenarios.impact import plan
+from cordsim.scenarios.impact import plan, relax_key, relax_section, settings_from_config
 from cordsim.studies import impact_run_resources
 
 IMP = config["impact"]
@@ -34,10 +36,54 @@ REPRODUCTION_PARTS.append("results/tables/reproduction/impact.csv")
 IMP_RUNS = {run: {**spec, "mesh": IMP["mesh"]} for run, spec in IMP_PLAN.items()}
 
 
+def relax_group(spec):
+    """The relaxed state a run starts from: <mesh>_<relax key> (runs that differ only after the
+    relaxation -- pellet, velocity, run length, subcycling -- share it)."""
+    key = relax_key(spec["mesh"], spec["materials"],
+                    settings_from_config(relax_section(spec["section"])))
+    return f"{spec['mesh']}_{key}"
+
+
+def relax_spec(group):
+    """Mesh, materials and relaxation settings of a relax group (of the first run in it)."""
+    for spec in IMP_RUNS.values():
+        if relax_group(spec) == group:
+            return {"mesh": spec["mesh"], "materials": spec["materials"],
+                    "section": relax_section(spec["section"])}
+    raise KeyError(f"no impact run relaxes as {group!r}")
+
+
+rule impact_relax:
+    input:
+        warmup=NUMBA_WARMUP,
+        mesh=lambda w: f"results/meshes/{relax_spec(w.group)['mesh']}.npz",
+    output:
+        "results/impact/relaxed/{group}.nc",
+    params:
+        materials=lambda w: relax_spec(w.group)["materials"],
+        section=lambda w: relax_spec(w.group)["section"],
+        source_hash=IMPACT_HASH,
+    wildcard_constraints:
+        group=r"[A-Za-z0-9_.]+",
+    log:
+        "results/logs/impact/relaxed/{group}.log",
+    benchmark:
+        "results/benchmarks/impact/relaxed/{group}.tsv"
+    threads: lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["threads"]
+    resources:
+        mem_mb=lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["mem_mb"],
+        runtime=lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["runtime"],
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/impact_relax.py"
+
+
 rule impact_run:
     input:
         warmup=NUMBA_WARMUP,
         mesh=lambda w: f"results/meshes/{IMP_RUNS[w.run]['mesh']}.npz",
+        relaxed=lambda w: f"results/impact/relaxed/{relax_group(IMP_RUNS[w.run])}.nc",
     output:
         "results/impact/{run}.nc",
     params:

@@ -14,6 +14,10 @@ STUDY = study_plan(STUDY_CFG, IMP_RUNS, STUDY_READING, config["materials"], MESH
 IMP_RUNS.update(STUDY.runs)
 # their cost is this stage's, though rule impact_run benchmarks them under impact/ (figures.smk)
 STUDY_BENCHMARK_STAGES = {f"impact/{run}.tsv": "studies" for run in sorted(STUDY.runs)}
+STUDY_BENCHMARK_STAGES.update({  # relaxations no validation run shares
+    f"impact/relaxed/{group}.tsv": "studies"
+    for group in sorted({relax_group(spec) for spec in STUDY.runs.values()}
+                        - {relax_group(IMP_RUNS[run]) for run in IMP_PLAN})})
 STUDY_FIGURES = {"fig3": "velocity", "fig10": "pia", "fig11": "velocity"}  # figure -> its runs
 # digitised Persson (2009) trials (none ship): Fig. 3 averages them, else the velocity runs as
 # virtual trials; Figs 10-11 draw them and the linear-pia row compares with their mean

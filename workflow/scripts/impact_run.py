@@ -1,8 +1,8 @@
-"""One pellet impact (pre-stretch, relaxation, impact): results/impact/<run>.nc."""
+"""One pellet impact from its shared relaxed pre-stretched state: results/impact/<run>.nc."""
 
 import numba
 
-from cordsim.io import script_logging, write_netcdf
+from cordsim.io import read_netcdf, script_logging, write_netcdf
 from cordsim.mesh import load
 from cordsim.scenarios.impact import pellet_from_config, run_impact, settings_from_config
 
@@ -11,7 +11,8 @@ numba.set_num_threads(snakemake.threads)
 p = snakemake.params
 settings = settings_from_config(p.section)
 pellet = pellet_from_config(p.section, p.pellet)
-ds = run_impact(load(snakemake.input.mesh), p.materials, pellet, settings)
+ds = run_impact(load(snakemake.input.mesh), p.materials, pellet, settings,
+                relaxed_from=read_netcdf(snakemake.input.relaxed))
 ds.attrs.update(run=p.run, source_hash=p.source_hash, threads=snakemake.threads)
 write_netcdf(ds, snakemake.output[0])
 log.info("%s: %d cycles, %.1f s, %.0f ns per element-cycle (%d elements, %d thread(s))", p.run,

@@ -39,6 +39,7 @@ set-threads:
   indentation_reproduction: 1
   fig6: 1
   # impact (explicit solver)
+  impact_relax: 4
   impact_run: 4
   impact_runs_table: 1
   impact_qlv_reading: 1
@@ -72,9 +73,11 @@ set-resources:
   indentation_mass_scaling: {mem_mb: 2000, runtime: 10}
   indentation_reproduction: {mem_mb: 1000, runtime: 5}
   fig6: {mem_mb: 2000, runtime: 10}
-  # impact_run's mem_mb and runtime come from the rule, per mesh (cordsim.studies.
-  # impact_run_resources: 0.8 mm 1.1 GB / 60 min; 0.4 mm 2 GB / 16 h; 0.2 mm 8.7 GB / 256 h at
-  # today's solver speed, issue 9): a value here would give every mesh the same limit
+  # impact_relax's and impact_run's mem_mb and runtime come from the rule, per mesh
+  # (cordsim.studies.impact_run_resources: 0.8 mm 1.1 GB / 60 min; 0.4 mm 2 GB / 16 h;
+  # 0.2 mm 8.7 GB / 256 h, generous for runs to the deformation peak): a value here would give
+  # every mesh the same limit
+  impact_relax: {cpus_per_task: 4}
   impact_run: {cpus_per_task: 4}
   impact_runs_table: {mem_mb: 2000, runtime: 10}
   impact_qlv_reading: {mem_mb: 2000, runtime: 10}

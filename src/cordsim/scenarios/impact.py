@@ -28,6 +28,8 @@ models run unchanged, with the pellet mass scaled by the share of the specimen t
 
 from __future__ import annotations
 
+import hashlib
+import json
 import logging
 import math
 import time
@@ -49,7 +51,7 @@ from cordsim.solver.contact import ContactPair
 from cordsim.solver.dynamics import run_dynamic
 from cordsim.solver.engine import Engine
 from cordsim.solver.model import NodalBC, RunSettings
-from cordsim.solver.relax import RelaxResult, relax
+from cordsim.solver.relax import RelaxResult, relax, restore
 from cordsim.solver.rigid import FlatCylinder, FreeBody, Plane, PrescribedBody
 from cordsim.solver.strain_rate import effective_rate, hencky_strain, mean_deformation_gradient
 from cordsim.units import si_mapping
@@ -198,11 +200,49 @@ def _axis_end_node(mesh) -> int:
     return int(end[np.argmin(np.hypot(mesh.nodes[end, 0], mesh.nodes[end, 1]))])
 
 
+#: ImpactSettings fields the relaxed pre-stretched state depends on (the others act after it)
+RELAX_FIELDS = ("prestretch", "relax_tolerance", "relax_max_cycles", "formulation", "max_dt")
+
+
+def relax_section(section: Mapping[str, Any]) -> dict[str, Any]:
+    """The keys of an ``impact:`` config section that set :data:`RELAX_FIELDS` (unit-suffixed,
+    as in the config): all a relaxation job needs, so no other value can rerun it."""
+    return {k: v for k, v in section.items()
+            if k not in _WORKFLOW_KEYS and next(iter(si_mapping({k: v}))) in RELAX_FIELDS}
+
+
+def relax_key(mesh_name: str, materials: Mapping[str, Mapping[str, Any]],
+              settings: ImpactSettings) -> str:
+    """Identity of a relaxed state: a digest of the mesh's name, the materials and
+    :data:`RELAX_FIELDS`. Runs with one key start from one relaxation (:func:`relaxed_state`)."""
+    what = {"mesh": mesh_name, "materials": materials,
+            **{k: getattr(settings, k) for k in RELAX_FIELDS}}
+    return hashlib.sha1(json.dumps(what, sort_keys=True).encode()).hexdigest()[:12]
+
+
+def relaxed_state(mesh, materials: Mapping[str, Mapping[str, Any]],
+                  settings: ImpactSettings) -> xr.Dataset:
+    """Pre-stretch and relax (:func:`prestretched_engine`); the state every run with its
+    :func:`relax_key` can start from: the nodal positions, how the relaxation ended, its cost."""
+    wall0 = time.perf_counter()
+    eng, result = prestretched_engine(mesh, materials, settings)
+    name = MeshSpec.from_meta(mesh.meta).name
+    return xr.Dataset({"x": (("node", "component"), eng.x.copy(), {
+        "units": "m", "long_name": "nodal positions of the relaxed pre-stretched specimen"})},
+        attrs={"relax_key": relax_key(name, materials, settings),
+               "mesh_name": name, "relax_cycles": result.cycles,
+               "relax_residual": result.residual, "relax_pseudo_time_s": result.pseudo_time,
+               "relax_wall_time_s": time.perf_counter() - wall0})
+
+
 def prestretched_engine(mesh, materials: Mapping[str, Mapping[str, Any]],
-                        settings: ImpactSettings) -> tuple[Engine, RelaxResult]:
+                        settings: ImpactSettings, relaxed: xr.Dataset | None = None
+                        ) -> tuple[Engine, RelaxResult]:
     """Engine of ``mesh`` with the ``materials:`` config spec of each part, stretched by
     ``settings.prestretch`` and relaxed; returned at rest with the end motion held (t = 0,
-    energies counted from here)."""
+    energies counted from here). ``relaxed`` (:func:`relaxed_state` of the same key): start
+    from its positions instead of relaxing again (:func:`cordsim.solver.relax.restore`: the
+    same engine bit for bit; without a pre-stretch there is nothing to restore)."""
     lam = 1.0 + settings.prestretch
     sets = mesh.node_sets
     end = sets["end"]
@@ -219,6 +259,15 @@ def prestretched_engine(mesh, materials: Mapping[str, Mapping[str, Any]],
                  max_dt=settings.max_dt, subcycle=settings.subcycle)
     if settings.prestretch == 0.0:  # stress-free reference: nothing to relax
         return eng, RelaxResult(0, 0.0, 0.0)
+    if relaxed is not None:
+        key = relax_key(MeshSpec.from_meta(mesh.meta).name, materials, settings)
+        _check("relaxed state (relax_key)", relaxed.attrs["relax_key"],
+               relaxed.attrs["relax_key"] == key,
+               f"{key}, a state relaxed with this mesh, these materials and pre-stretch settings")
+        restore(eng, relaxed.x.values)
+        a = relaxed.attrs
+        return eng, RelaxResult(int(a["relax_cycles"]), float(a["relax_residual"]),
+                                float(a["relax_pseudo_time_s"]))
     eng.x[:] = mesh.nodes * np.array([lam**-0.5, lam**-0.5, lam])
     result = relax(eng, hold_time=eng.dt_half, tolerance=settings.relax_tolerance,
                    max_cycles=settings.relax_max_cycles)
@@ -460,13 +509,18 @@ def fraction_variables(mesh, ds: xr.Dataset, pellet: Pellet,
 
 
 def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
-               settings: ImpactSettings) -> xr.Dataset:
-    """The whole case for one pellet: pre-stretch, relaxation, impact; the results dataset."""
+               settings: ImpactSettings, relaxed_from: xr.Dataset | None = None) -> xr.Dataset:
+    """The whole case for one pellet: pre-stretch, relaxation, impact; the results dataset.
+    ``relaxed_from``: a :func:`relaxed_state` to start from instead of relaxing here (its cost
+    is counted in this run's ``total_wall_time_s`` all the same)."""
     wall0 = time.perf_counter()
-    eng, relaxed = prestretched_engine(mesh, materials, settings)
+    eng, relaxed = prestretched_engine(mesh, materials, settings, relaxed_from)
+    relax_wall = (float(relaxed_from.attrs["relax_wall_time_s"]) if relaxed_from is not None
+                  else time.perf_counter() - wall0)
     force = axial_force(eng, mesh)
-    log.info("pre-stretch %.3g relaxed in %d cycles (residual %.2e): axial force %.5g N",
-             settings.prestretch, relaxed.cycles, relaxed.residual, force)
+    log.info("pre-stretch %.3g relaxed in %d cycles (residual %.2e%s): axial force %.5g N",
+             settings.prestretch, relaxed.cycles, relaxed.residual,
+             "" if relaxed_from is None else ", restored", force)
     body, _ = add_pellet_and_support(eng, mesh, pellet, settings)
     contact_y = float(body.position[1]) - settings.gap  # the cord's undeformed top
     n_fields = int(settings.end_time / settings.field_interval)
@@ -519,7 +573,9 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
         "pellet_separated": bool(ds.pellet_force.values[-1] == 0.0
                                  and ds.pellet_velocity.values[-1] < 0.0),
         "dynamic_cycles": cycles, "wall_time_s": wall,
-        "total_wall_time_s": time.perf_counter() - wall0,
+        "total_wall_time_s": time.perf_counter() - wall0
+        + (relax_wall if relaxed_from is not None else 0.0),
+        "relax_wall_time_s": relax_wall, "relax_restored": relaxed_from is not None,
         "ns_per_element_cycle": 1e9 * wall / max(cycles * ne, 1),
         "element_updates": updates, "ns_per_element_update": 1e9 * wall / max(updates, 1),
         **fattrs})
@@ -566,7 +622,8 @@ SUMMARY_ATTRS = ("max_deformation_m", "max_transverse_compression", "max_area_re
                  "max_energy_balance_error_J", "max_system_energy_error_rel",
                  "prestretch_axial_force_N", "loading_duration_s", "rebound_duration_s",
                  "unloading_duration_s", "pellet_separated", "relax_cycles",
-                 "dynamic_cycles", "n_elements", "wall_time_s", "ns_per_element_cycle")
+                 "relax_wall_time_s", "dynamic_cycles", "n_elements", "wall_time_s",
+                 "ns_per_element_cycle")
 
 
 def summary_row(run: str, ds: xr.Dataset) -> dict[str, Any]:

@@ -94,15 +94,8 @@ class Engine:
                  target_dt: float | None = None, dynamic_mass_scaling: bool = False,
                  max_dt: float | None = None, subcycle: int = 1,
                  min_elements_per_thread: int = 1000) -> None:
-        check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt)
-        if dynamic_mass_scaling and target_dt is None:
-            raise ValueError("dynamic_mass_scaling = True needs a target_dt; allowed: a "
-                             "target_dt in s, or dynamic_mass_scaling = False")
-        if not (isinstance(subcycle, (int, np.integer)) and 1 <= subcycle <= 64):
-            raise ValueError(f"subcycle = {subcycle!r}; allowed: an integer in [1, 64]")
-        if subcycle > 1 and dynamic_mass_scaling:
-            raise ValueError("subcycle > 1 with dynamic_mass_scaling = True; allowed: one of "
-                             "them (a mass raised mid-interval has no consistent large-node kick)")
+        check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt,
+                              dynamic_mass_scaling, subcycle)
         self.subcycle = int(subcycle)
         self.target_dt = target_dt
         self.dynamic_mass_scaling = bool(dynamic_mass_scaling)
@@ -195,8 +188,7 @@ class Engine:
         self.synchronized = True
         self.element_updates = 0  # element kernel evaluations (the cost subcycling cuts)
         self._t_macro = 0.0  # when the last macro step opened
-        self._macro_next = 0.0  # the length of the open one, and when it closes
-        self._t_macro_end = 0.0
+        self._macro_next = 0.0  # the length of the open one (it closes at the sum)
 
     def _element_dt0(self, elems: np.ndarray, c0: float) -> np.ndarray:
         """Reference L_e / c0 for ``elems`` (initial step and mass scaling)."""
@@ -346,7 +338,6 @@ class Engine:
                     if self.large_elems.size else np.inf)
         dt_next = min(dt_fast, dt_large / n)
         self._macro_next = n * dt_next
-        self._t_macro_end = self.t + self._macro_next
         return dt_next
 
     def _substep(self, dt_fast: float) -> float:
@@ -354,7 +345,7 @@ class Engine:
         no longer than ``dt_fast`` (normally the one the macro step opened with), give or take
         ``_SUBSTEP_SLACK`` of it (a step lagging the element pass by one cycle, as the
         unsubcycled engine's always does)."""
-        remaining = self._t_macro_end - self.t
+        remaining = self._t_macro + self._macro_next - self.t
         return remaining / math.ceil(remaining / dt_fast * (1.0 - _SUBSTEP_SLACK))
 
     def _node_steps(self, dt_n: float, moved: float, macro: bool, since: float):
@@ -381,7 +372,7 @@ class Engine:
         self._run_elements(True, dt_prev if dt_mat is None else dt_mat, moved)
         dt_fast = min(self.dt_safety * float(np.min(self.out.dt[self.fast_elems])), self.max_dt)
         macro = (not sub or self.cycles == 0  # a (re)started clock opens a macro step
-                 or self._t_macro_end - self.t <= 1e-6 * dt_prev)
+                 or self._t_macro + self._macro_next - self.t <= 1e-6 * dt_prev)
         since = self.t - self._t_macro if self.cycles else 0.0  # the last macro step's length
         if macro:
             self._run_elements(False, since if dt_mat is None else dt_mat, since)

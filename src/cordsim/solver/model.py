@@ -107,8 +107,9 @@ class RunSettings:
 
 def check_engine_controls(dt_safety: float, bulk_q1: float, bulk_q2: float,
                           target_dt: float | None, gravity: Sequence[float] | None,
-                          max_dt: float | None = None) -> None:
-    """Validate the Engine's numerical controls (ranges named in the error)."""
+                          max_dt: float | None = None, dynamic_mass_scaling: bool = False,
+                          subcycle: int = 1) -> None:
+    """Validate the Engine's numerical controls (ranges and conflicts named in the error)."""
     _check_range("dt_safety", dt_safety, 0.0, 1.0, lo_open=True)
     _check_range("bulk_q1", bulk_q1, 0.0, 10.0)
     _check_range("bulk_q2", bulk_q2, 0.0, 1.0)
@@ -117,3 +118,11 @@ def check_engine_controls(dt_safety: float, bulk_q1: float, bulk_q2: float,
             _check_range(key, value, 0.0, np.inf, lo_open=True)
     if gravity is not None and len(gravity) != 3:
         raise ValueError(f"gravity = {gravity!r}; allowed: a 3-vector in m/s^2")
+    if dynamic_mass_scaling and target_dt is None:
+        raise ValueError("dynamic_mass_scaling = True needs a target_dt; allowed: a "
+                         "target_dt in s, or dynamic_mass_scaling = False")
+    if not (isinstance(subcycle, (int, np.integer)) and 1 <= subcycle <= 64):
+        raise ValueError(f"subcycle = {subcycle!r}; allowed: an integer in [1, 64]")
+    if subcycle > 1 and dynamic_mass_scaling:
+        raise ValueError("subcycle > 1 with dynamic_mass_scaling = True; allowed: one of "
+                         "them (a mass raised mid-interval has no consistent large-node kick)")

@@ -9,7 +9,9 @@ tried first and stalls for nu = 0.499: the dilatational modes (K/G ~ 500) peak e
 Converged when, after ``hold_time`` (the boundary motion is then constant), the out-of-balance
 force on the free degrees of freedom is below ``tolerance`` x the internal force norm (both
 Euclidean over all nodes). The engine is then handed on at rest (t = 0, v = 0, boundary motion
-held, energies counted from the relaxed state).
+held, energies counted from the relaxed state). :func:`restore` rebuilds that state from the
+final positions alone, so models that differ only in what happens after the relaxation (the
+impact case's pellets, velocities, run length) share one.
 """
 
 from __future__ import annotations
@@ -69,6 +71,36 @@ def relax(eng: Engine, hold_time: float, tolerance: float = 1e-5, max_cycles: in
                 return RelaxResult(n, residual, eng.t)
     raise SimulationError(f"relaxation did not converge in {max_cycles} cycles "
                           f"(residual {residual:.3g} > tolerance {tolerance:g})", time=eng.t)
+
+
+#: effect state fields (cordsim.materials.variant) :func:`restore` refuses: damage's and
+#: failure's maxima over the deformation path (the relaxation's path sets them, so positions
+#: alone cannot restore them) and drainage's histories (not verified for it)
+UNRESTORABLE = ("W_max", "kappa", "S_vol_prev", "H_vol")
+
+
+def restore(eng: Engine, x: np.ndarray) -> None:
+    """Put ``eng`` (built as the model that :func:`relax` brought to rest, not yet cycled) in
+    that relaxed state from its final positions ``x``, without relaxing again. The relaxed laws'
+    state is a function of the deformation alone (every Prony history decayed, the previous
+    elastic stress that of ``x``), so the hand-over's element pass rebuilds all of it, and the
+    engine is the relaxed one bit for bit. Effect state (:data:`UNRESTORABLE`) is refused,
+    naming the part."""
+    if eng.cycles or eng.t:
+        raise ValueError(f"restore: the engine has run (t = {eng.t:g} s, {eng.cycles} cycles); "
+                         "allowed: a newly built engine")
+    x = np.asarray(x, dtype=float)
+    if x.shape != eng.x.shape:
+        raise ValueError(f"restore: positions of shape {x.shape}; allowed: the model's "
+                         f"{eng.x.shape}")
+    for part in eng.parts:
+        for name in UNRESTORABLE:
+            if getattr(part.state, name, np.empty(0)).size:
+                raise ValueError(f"restore: part {part.name!r} carries {name} (effect state); "
+                                 "allowed: materials without damage, failure or drainage -- "
+                                 "relax such a model instead")
+    eng.x[:] = x
+    _hand_over(eng)
 
 
 def _hand_over(eng: Engine) -> None:
