@@ -134,6 +134,29 @@ def test_plan_names_every_pellet_and_reading():
     assert mats["cord"]["viscoelastic"]["reading"] == "overstress"  # the config is not mutated
 
 
+def test_runs_share_a_relaxation_when_they_differ_only_after_it():
+    # the pellet, its velocity and the run's end act after the relaxation: one group per reading
+    section = {"mesh": "m", "readings": ["overstress", "normalized"], "prestretch": 0.08,
+               "max_dt_us": 2.0, "velocity_m_s": 4.5, "end_time_ms": 5.0,
+               "pellets": [{"name": "I", "face_area_mm2": 314.0},
+                           {"name": "III", "face_area_mm2": 78.5}]}
+    mats = {"cord": {**CORD, "viscoelastic": {"reading": "overstress", "prony": []}},
+            "pia": PIA}
+    runs = {name: {**spec, "mesh": "impact_h0.8_t0.13_quarter"}
+            for name, spec in impact.plan(section, mats).items()}
+    base = runs["I_overstress"]
+    faster = {**base, "section": {**base["section"], "velocity_m_s": 5.0,
+                                  "end_at": "max_deformation"}}
+    stiffer = {**base, "section": {**base["section"], "max_dt_us": 1.0}}
+    group = impact.relax_group
+    assert group(base) == group(runs["III_overstress"]) == group(faster)
+    assert group(base) != group(runs["I_normalized"])
+    assert group(stiffer) != group(base)  # max_dt bounds the relaxation's step
+    groups = impact.relax_groups({**runs, "faster": faster})
+    assert len(groups) == 2 and all(g.startswith("impact_h0.8_t0.13_quarter_") for g in groups)
+    assert groups[group(faster)]["section"] == {"prestretch": 0.08, "max_dt_us": 2.0}
+
+
 def _fake_run(pellet, reading, compression, area, fraction):
     """A run dataset with only the attributes the tables read."""
     return xr.Dataset(attrs={"pellet": pellet, "reading": reading, "mesh_name": "m",

@@ -8,7 +8,7 @@
 import os
 
 from cordsim.experimental import find_files
-from cordsim.scenarios.impact import plan, relax_key, relax_section, settings_from_config
+from cordsim.scenarios.impact import plan, relax_group, relax_groups
 from cordsim.studies import impact_run_resources
 
 IMP = config["impact"]
@@ -35,33 +35,20 @@ REPRODUCTION_PARTS.append("results/tables/reproduction/impact.csv")
 # unplanned name stops the DAG with a KeyError naming it).
 IMP_RUNS = {run: {**spec, "mesh": IMP["mesh"]} for run, spec in IMP_PLAN.items()}
 
-
-def relax_group(spec):
-    """The relaxed state a run starts from: <mesh>_<relax key> (runs that differ only after the
-    relaxation -- pellet, velocity, run length, subcycling -- share it)."""
-    key = relax_key(spec["mesh"], spec["materials"],
-                    settings_from_config(relax_section(spec["section"])))
-    return f"{spec['mesh']}_{key}"
-
-
-def relax_spec(group):
-    """Mesh, materials and relaxation settings of a relax group (of the first run in it)."""
-    for spec in IMP_RUNS.values():
-        if relax_group(spec) == group:
-            return {"mesh": spec["mesh"], "materials": spec["materials"],
-                    "section": relax_section(spec["section"])}
-    raise KeyError(f"no impact run relaxes as {group!r}")
+# a relaxation's cluster resources, by its mesh (a lambda: its group is known once IMP_RUNS is
+# complete, after the studies stage added its runs)
+RELAX_COST = lambda w: impact_run_resources(MESHES[relax_groups(IMP_RUNS)[w.group]["mesh"]])
 
 
 rule impact_relax:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{relax_spec(w.group)['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{relax_groups(IMP_RUNS)[w.group]['mesh']}.npz",
     output:
         "results/impact/relaxed/{group}.nc",
     params:
-        materials=lambda w: relax_spec(w.group)["materials"],
-        section=lambda w: relax_spec(w.group)["section"],
+        materials=lambda w: relax_groups(IMP_RUNS)[w.group]["materials"],
+        section=lambda w: relax_groups(IMP_RUNS)[w.group]["section"],
         source_hash=IMPACT_HASH,
     wildcard_constraints:
         group=r"[A-Za-z0-9_.]+",
@@ -69,10 +56,10 @@ rule impact_relax:
         "results/logs/impact/relaxed/{group}.log",
     benchmark:
         "results/benchmarks/impact/relaxed/{group}.tsv"
-    threads: lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["threads"]
+    threads: lambda w: RELAX_COST(w)["threads"]
     resources:
-        mem_mb=lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["mem_mb"],
-        runtime=lambda w: impact_run_resources(MESHES[relax_spec(w.group)["mesh"]])["runtime"],
+        mem_mb=lambda w: RELAX_COST(w)["mem_mb"],
+        runtime=lambda w: RELAX_COST(w)["runtime"],
     conda:
         "../envs/cordsim.yaml"
     script:

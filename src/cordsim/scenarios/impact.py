@@ -220,6 +220,21 @@ def relax_key(mesh_name: str, materials: Mapping[str, Mapping[str, Any]],
     return hashlib.sha1(json.dumps(what, sort_keys=True).encode()).hexdigest()[:12]
 
 
+def relax_group(spec: Mapping[str, Any]) -> str:
+    """The relaxed state a planned run (:func:`plan`'s spec plus its ``mesh``) starts from:
+    ``<mesh>_<relax key>``."""
+    settings = settings_from_config(relax_section(spec["section"]))
+    return f"{spec['mesh']}_{relax_key(spec['mesh'], spec['materials'], settings)}"
+
+
+def relax_groups(runs: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Relax group -> what its relaxation needs (``mesh``, ``materials`` and the
+    :func:`relax_section` of the ``section``), for planned runs (name -> spec)."""
+    return {relax_group(spec): {"mesh": spec["mesh"], "materials": spec["materials"],
+                                "section": relax_section(spec["section"])}
+            for spec in runs.values()}
+
+
 def relaxed_state(mesh, materials: Mapping[str, Mapping[str, Any]],
                   settings: ImpactSettings) -> xr.Dataset:
     """Pre-stretch and relax (:func:`prestretched_engine`); the state every run with its
