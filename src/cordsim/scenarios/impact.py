@@ -54,7 +54,7 @@ from cordsim.solver.model import NodalBC, RunSettings
 from cordsim.solver.relax import RelaxResult, relax, restore
 from cordsim.solver.rigid import FlatCylinder, FreeBody, Plane, PrescribedBody
 from cordsim.solver.strain_rate import effective_rate, hencky_strain, mean_deformation_gradient
-from cordsim.units import si_mapping
+from cordsim.units import si_mapping, split_unit
 
 log = logging.getLogger(__name__)
 
@@ -208,7 +208,7 @@ def relax_section(section: Mapping[str, Any]) -> dict[str, Any]:
     """The keys of an ``impact:`` config section that set :data:`RELAX_FIELDS` (unit-suffixed,
     as in the config): all a relaxation job needs, so no other value can rerun it."""
     return {k: v for k, v in section.items()
-            if k not in _WORKFLOW_KEYS and next(iter(si_mapping({k: v}))) in RELAX_FIELDS}
+            if k not in _WORKFLOW_KEYS and split_unit(k)[0] in RELAX_FIELDS}
 
 
 def relax_key(mesh_name: str, materials: Mapping[str, Mapping[str, Any]],
