@@ -14,7 +14,8 @@ def test_benchmark_reports_every_row(tmp_path):
     assert {r["formulation"] for r in records} == {"full", "reduced"}
     for r in records:
         for key in ("kernel_ns_per_element_cycle", "kernel_cpu_ns_per_element_cycle",
-                    "kinematics_cpu_ns_per_element_cycle", "cycle_over_kernel",
+                    "kinematics_cpu_ns_per_element_cycle", "cycle_cpu_ns_per_element_cycle",
+                    "cycle_over_kernel",
                     "bytes_per_element", "peak_rss_mb", "machine", "commit"):
             assert key in r
         assert r["kinematics_cpu_ns_per_element_cycle"] > 0.0

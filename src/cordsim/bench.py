@@ -103,12 +103,13 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
         eng.cycle()
     kernel, kernel_cpu = _best_of(repeats, cycles,
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
-    whole, _ = _best_of(repeats, cycles, eng.cycle)
+    whole, whole_cpu = _best_of(repeats, cycles, eng.cycle)
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
             "kinematics_cpu_ns_per_element_cycle": kinematics_cpu / ne * 1e9,
             "cycle_ns_per_element_cycle": whole / ne * 1e9,
+            "cycle_cpu_ns_per_element_cycle": whole_cpu / ne * 1e9,
             "cycle_over_kernel": whole / kernel,
             "bytes_per_element": model_bytes_per_element(eng),
             "first_cycle_s_incl_compile": compile_s,
@@ -130,7 +131,8 @@ def speedups(records: list[dict]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m cordsim.bench", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m cordsim.bench",
+                                 description=__doc__.split("\n")[0])
     ap.add_argument("--elements", type=int, nargs="+", default=[50_000, 400_000])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--formulations", nargs="+", default=["full", "reduced"],
@@ -147,18 +149,20 @@ def main(argv: list[str] | None = None) -> int:
                for form in args.formulations for ne in args.elements for th in args.threads]
     speedups(records)
     print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
-          f"{'kinem. CPU':>10s} {'cycle/kernel':>12s} {'speed-up':>8s} {'B/element':>9s} "
-          f"{'RSS MB':>7s} {'load':>5s}",
-          file=sys.stderr)
+          f"{'kinem. CPU':>10s} {'cycle CPU':>9s} {'cycle/kernel':>12s} {'speed-up':>8s} "
+          f"{'B/element':>9s} {'RSS MB':>7s} {'load':>5s}", file=sys.stderr)
     for r in records:
         print(f"{r['formulation']:11s} {r['elements']:8d} {r['threads']:3d} "
-              f"{r['kernel_ns_per_element_cycle']:9.0f} {r['kernel_cpu_ns_per_element_cycle']:8.0f} "
-              f"{r['kinematics_cpu_ns_per_element_cycle']:10.0f} {r['cycle_over_kernel']:12.2f} {r.get('speedup_over_1_thread', math.nan):8.2f} "
-              f"{r['bytes_per_element']:9.0f} {r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}",
-              file=sys.stderr)
+              f"{r['kernel_ns_per_element_cycle']:9.0f} "
+              f"{r['kernel_cpu_ns_per_element_cycle']:8.0f} "
+              f"{r['kinematics_cpu_ns_per_element_cycle']:10.0f} "
+              f"{r['cycle_cpu_ns_per_element_cycle']:9.0f} {r['cycle_over_kernel']:12.2f} "
+              f"{r.get('speedup_over_1_thread', math.nan):8.2f} {r['bytes_per_element']:9.0f} "
+              f"{r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}", file=sys.stderr)
     print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; CPU ns = process "
           "CPU time (all threads) per element-cycle; kinem. CPU = the same with a do-nothing law "
-          "(the law costs the difference)", file=sys.stderr)
+          "(the law costs the difference); cycle CPU = the whole cycle's (less the kernel's CPU "
+          "ns: the nodal work, contact-free)", file=sys.stderr)
     write_json(records, args.out)
     return 0
 

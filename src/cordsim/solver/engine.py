@@ -52,6 +52,7 @@ from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
                                      full_cycle_uncached, new_element_arrays, reduced_cycle,
                                      reduced_cycle_uncached)
 from cordsim.solver.errors import SimulationError
+from cordsim.solver.leapfrog import finish_nodes, kick_velocities, n_chunks
 from cordsim.solver.model import MeshLike, NodalBC, PartSpec, check_engine_controls
 
 #: shear strain of the probe that measures a law's shear modulus for the hourglass stiffness
@@ -175,6 +176,7 @@ class Engine:
         self.f_int = np.zeros((n_nodes, 3))
         self.f_applied = np.zeros((n_nodes, 3))
         self.f_ext = np.zeros((n_nodes, 3))
+        self._node_sums = np.zeros((2, n_chunks(n_nodes)))  # scratch of leapfrog.finish_nodes
         self.external_work = 0.0
         self.kinetic = 0.0
         self.dt_half = self._initial_dt()
@@ -349,13 +351,14 @@ class Engine:
         return remaining / math.ceil(remaining / dt_fast * (1.0 - _SUBSTEP_SLACK))
 
     def _node_steps(self, dt_n: float, moved: float, macro: bool, since: float):
-        """Kick length and work span of every node this cycle: (dt_n, moved) for all without
-        subcycling; large nodes get their macro-step values at macro times and 0 between."""
+        """Kick length and work span of every node this cycle, as :mod:`leapfrog` takes them:
+        one value (dt_n, moved) for all without subcycling; per node with it, large nodes
+        getting their macro-step values at macro times and 0 between."""
         if self.small_node is None:
-            return dt_n, moved
+            return np.array([dt_n]), np.array([moved])
         large_kick = 0.5 * (since + self._macro_next) if macro else 0.0
-        kick = np.where(self.small_node, dt_n, large_kick)[:, None]
-        span = np.where(self.small_node, moved, since if macro else 0.0)[:, None]
+        kick = np.where(self.small_node, dt_n, large_kick)
+        span = np.where(self.small_node, moved, since if macro else 0.0)
         return kick, span
 
     def cycle(self, dt_mat: float | None = None, damp=None) -> float:
@@ -391,27 +394,23 @@ class Engine:
         for pair in self.contacts:
             pair.apply(self.x, self.v, self.mass, dt_next, f_ext)
         self.f_ext = f_ext
-        v_new = self.v + kick * (f_ext - self.f_int) / self.mass[:, None]
+        v_new = np.empty_like(self.v)
+        kick_velocities(self.v, f_ext, self.f_int, self.mass, kick, v_new)
         if damp is not None:
             damp(v_new)
         self.apply_bcs(v_new, dt_next)
-        kicked = np.asarray(kick) > 0.0  # large nodes between macro times keep their force
-        f_applied = np.where(kicked, self.mass[:, None] * (v_new - self.v)
-                             / np.where(kicked, kick, 1.0) + self.f_int, self.f_applied)
-        if self.cycles:
-            self.external_work += 0.5 * float(np.sum(span * (self.f_applied + f_applied)
-                                                     * self.v))
-        self.f_applied = f_applied
-        v_mid = 0.5 * (self.v + v_new) if self.cycles else self.v
+        # f_applied, x_{n+1}, the step's external work and the kinetic energy, in one pass
+        work, self.kinetic = finish_nodes(self.v, v_new, self.mass, kick, span, self.f_int,
+                                          self.f_applied, self.x, dt_next, self.cycles == 0,
+                                          self._node_sums)
+        self.external_work += work
         self.t_energy = self.t
         self.synchronized = macro
-        self.kinetic = 0.5 * float(np.sum(self.mass[:, None] * v_mid * v_mid))
         if not np.isfinite(self.kinetic):
             raise SimulationError("non-finite velocity", time=self.t)
         for body in self.bodies:
             body.advance(dt_next)
         self.v = v_new
-        self.x += dt_next * v_new
         self.t += dt_next
         self.dt_half = dt_next
         self.cycles += 1
