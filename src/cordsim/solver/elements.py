@@ -27,9 +27,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from cordsim.materials.dispatch import N_OUT, OUT_C, OUT_W, update_block
+from cordsim.materials.dispatch import N_OUT, update_block
 from cordsim.solver import full_block as fb
-from cordsim.solver.tensor3 import inv3
+from cordsim.solver import reduced_block as rb
 
 #: status codes written per element
 OK, INVERTED, NOT_FINITE = 0, 1, 2
@@ -143,89 +143,38 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
                   dt_mat, dt_prev, B, V0, gamma, hg_stiffness, out):
     """One cycle of the ``reduced`` element (1 point + FB stiffness hourglass) over
     ``elems[first:last]`` (state point of element i: i), in blocks of :data:`REDUCED_BLOCK`
-    elements: gather (:func:`cordsim.solver.full_block.gather`), kinematics, the law at the
-    block's points in one call, forces, the tail shared with :func:`full_cycle`.
+    elements, each stage vectorised across the block (:mod:`cordsim.solver.reduced_block`):
+    gather, kinematics, the law at the block's points in one call, hourglass displacements,
+    element response and forces; then per element the status and the tail shared with
+    :func:`full_cycle`.
 
     B, V0, gamma: reference mean gradient, volume and hourglass vectors (global element index);
     hg_stiffness: per-element hourglass spring constant, N/m. Other arguments as
     :func:`full_cycle`.
     """
     nb_max = REDUCED_BLOCK
-    F = np.empty((3, 3))
-    Finv = np.empty((3, 3))
-    qh = np.empty((4, 3))
     nodal = np.empty((3, 8, 3, nb_max))
-    w = np.empty((fb.N_ROWS, nb_max))
+    w = np.empty((rb.N_ROWS, nb_max))
     fn = np.empty((8, 3, nb_max))
-    gx = np.empty((8, 3, nb_max))
-    L = np.empty((9, nb_max))
-    Jb = np.empty(nb_max)
     Fs = np.empty((3, 3, nb_max))
     res = np.empty((N_OUT, nb_max))
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
         fb.gather(hexes, elems, i0, nb, X, x, v, out.force, mass_scale, dt_prev, nodal, w)
-        for k in range(nb):
-            ge = elems[i0 + k]
-            for r in range(3):
-                for s in range(3):
-                    acc = 0.0
-                    for a in range(8):
-                        acc += nodal[1, a, r, k] * B[ge, a, s]
-                    F[r, s] = acc
-            J = inv3(F, Finv)
-            Jb[k] = J
-            for a in range(3):
-                for b in range(3):
-                    Fs[a, b, k] = F[a, b] if J > 0.0 else (1.0 if a == b else 0.0)
-            for a in range(8):
-                for s in range(3):
-                    gx[a, s, k] = B[ge, a, 0] * Finv[0, s] + B[ge, a, 1] * Finv[1, s] + \
-                        B[ge, a, 2] * Finv[2, s]
-            for r in range(3):
-                for s in range(3):
-                    acc = 0.0
-                    for a in range(8):
-                        acc += nodal[2, a, r, k] * gx[a, s, k]
-                    L[3 * r + s, k] = acc
+        rb.gather_reference(elems, i0, nb, B, V0, gamma, hg_stiffness, w)
+        rb.kinematics(nodal, nb, w, Fs)
         update_block(params, state, i0, nb, Fs, dt_mat, res)
+        rb.hourglass(nodal, nb, w)
+        rb.response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w, Fs)
+        rb.nodal_forces(nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]
-            J = Jb[k]
-            if not J > 0.0:
+            if not w[rb.R_J, k] > 0.0:
                 out.status[ge] = INVERTED
                 continue
-            c = res[OUT_C, k]
-            V = J * V0[ge]
-            Lk = (L[0, k], L[1, k], L[2, k], L[3, k], L[4, k], L[5, k], L[6, k], L[7, k], L[8, k])
-            length = fb.length_scale(nodal, k, V)
-            cs = c / math.sqrt(mass_scale[ge])
-            qv, Qdt = fb.bulk_viscosity(ctl.density * mass_scale[ge], length, cs,
-                                        Lk[0] + Lk[4] + Lk[8], ctl.q1, ctl.q2)
-            s0, s1, s2 = res[0, k] - qv, res[1, k] - qv, res[2, k] - qv
-            s3, s4, s5 = res[3, k], res[4, k], res[5, k]
-            # hourglass generalized displacements q_m = sum_a gamma_am (x_a - X_a)
-            qh[:] = 0.0
-            for a in range(8):
-                for m in range(4):
-                    gk = gamma[ge, a, m]
-                    for r in range(3):
-                        qh[m, r] += gk * (nodal[1, a, r, k] - nodal[0, a, r, k])
-            k_hg = hg_stiffness[ge]
-            for a in range(8):
-                g0, g1, g2 = gx[a, 0, k], gx[a, 1, k], gx[a, 2, k]
-                fn[a, 0, k] = (s0 * g0 + s3 * g1 + s5 * g2) * V
-                fn[a, 1, k] = (s3 * g0 + s1 * g1 + s4 * g2) * V
-                fn[a, 2, k] = (s5 * g0 + s4 * g1 + s2 * g2) * V
-                for m in range(4):
-                    gk = k_hg * gamma[ge, a, m]
-                    for r in range(3):
-                        fn[a, r, k] += gk * qh[m, r]
-            Fk = (Fs[0, 0, k], Fs[0, 1, k], Fs[0, 2, k], Fs[1, 0, k], Fs[1, 1, k], Fs[1, 2, k],
-                  Fs[2, 0, k], Fs[2, 1, k], Fs[2, 2, k])
-            _store(out, ge, fn, k, nodal, dt_prev, w[fb.EL_OLD_DOT, k], c,
-                   res[OUT_W, k] * V0[ge], 0.5 * k_hg * (qh * qh).sum(), fb.effective_rate(Lk),
-                   fb.principal_strain(Fk), length / (Qdt + math.sqrt(Qdt * Qdt + cs * cs)))
+            _store(out, ge, fn, k, nodal, dt_prev, w[fb.EL_OLD_DOT, k], w[rb.R_C, k],
+                   w[rb.R_STORED, k], w[rb.R_HG, k], w[rb.R_RATE, k], w[rb.R_STRAIN, k],
+                   w[rb.R_DT, k])
 
 
 #: the same kernels without the disk cache, for laws whose parameter type is not the package's

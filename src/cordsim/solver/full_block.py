@@ -104,7 +104,7 @@ def _natural_gradient(modal, f, k, p, q, r):
 
 
 @point
-def _det_inverse(A):
+def det_inverse(A):
     """(det A, inverse of A) of a row-major 9-tuple."""
     a00, a01, a02, a10, a11, a12, a20, a21, a22 = A
     d = (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20)
@@ -132,9 +132,9 @@ def gauss_point(modal, g, p, q, r, nb, w):
     rows, and the volume-weighted sums of L and F, the volumes and the inverted flag
     (J <= 0 or NaN) in ``el``."""
     for k in range(nb):
-        w0, J0inv = _det_inverse(_natural_gradient(modal, 0, k, p, q, r))
+        w0, J0inv = det_inverse(_natural_gradient(modal, 0, k, p, q, r))
         jx = _natural_gradient(modal, 1, k, p, q, r)
-        dv, jxinv = _det_inverse(jx)  # det(dx/dxi): the current volume weight of the point
+        dv, jxinv = det_inverse(jx)  # det(dx/dxi): the current volume weight of the point
         J = dv / w0
         F = _product(jx, J0inv)
         L = _product(_natural_gradient(modal, 2, k, p, q, r), jxinv)
