@@ -64,23 +64,23 @@ def new_element_arrays(ne: int) -> ElementArrays:
 
 @njit(inline="always", cache=True)
 def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain, dt_e):
-    """Common tail of both kernels for element ``ge`` (lane ``k`` of the block arrays ``fn``
-    (8, 3, B) and ``nodal``): status NOT_FINITE if the sound speed ``c`` or a force is not
-    finite, else the force row, the trapezoidal work increment (``old_dot`` = f^n . v dt plus
-    f^{n+1} . v dt), energies, maxima and the element step."""
+    """Common tail of both kernels for element ``ge`` (lane ``k`` of the block arrays ``fn`` and
+    ``nodal``, :mod:`cordsim.solver.full_block`): status NOT_FINITE if the sound speed ``c`` or a
+    force is not finite, else the force row, the trapezoidal work increment (``old_dot`` =
+    f^n . v dt plus f^{n+1} . v dt), energies, maxima and the element step."""
     finite = math.isfinite(c)
     dot = old_dot
     for a in range(8):
         for d in range(3):
-            f = fn[a, d, k]
+            f = fn[fb.ix(3 * a + d, k)]
             finite = finite and math.isfinite(f)
-            dot += f * nodal[2, a, d, k] * dt_prev
+            dot += f * nodal[fb.nx(2, a, d, k)] * dt_prev
     if not finite:
         out.status[ge] = NOT_FINITE
         return
     for a in range(8):
         for d in range(3):
-            out.force[ge, a, d] = fn[a, d, k]
+            out.force[ge, a, d] = fn[fb.ix(3 * a + d, k)]
     out.work[ge] += 0.5 * dot
     out.stored[ge] = stored
     out.hourglass[ge] = hg
@@ -89,34 +89,29 @@ def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain,
     out.dt[ge] = dt_e
 
 
-#: elements per block of the ``full`` kernel (8 points each) and of the ``reduced`` kernel: the
-#: law runs over a block at once (SIMD across points); large enough to amortise the vector loop's
-#: run-time overlap checks, small enough that the block's scratch stays in L1/L2
-FULL_BLOCK, REDUCED_BLOCK = 64, 64
-
-
 @njit(nogil=True, cache=True)
 def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
                dt_mat, dt_prev, gauss_xi, out):
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
     (state point of element i, Gauss point g: i * 8 + g).
 
-    Blocks of :data:`FULL_BLOCK` elements, each stage vectorised across the block
-    (:mod:`cordsim.solver.full_block`): gather and modal transform, kinematics at the 8 Gauss
-    points, F-bar, the law at all of the block's points in one call
-    (:func:`cordsim.materials.dispatch.update_block`), element response (sound speed, bulk
-    viscosity, step, rate, strain), nodal forces; then per element the status and the writes.
+    Blocks of :data:`cordsim.solver.full_block.S` elements, each stage vectorised across the
+    block (:mod:`cordsim.solver.full_block`): gather and modal transform, kinematics at the 8
+    Gauss points and their sums over the element, F-bar, the law at all of the block's points
+    in one call (:func:`cordsim.materials.dispatch.update_block`), element response (sound
+    speed, bulk viscosity, step, rate, strain), nodal forces; then per element the status and
+    the writes.
     An inverted element gets status INVERTED and no forces (its points see F = I, so the law
     stays finite; the engine stops the run).
 
     x: coordinates at t_n; v: velocities at t_{n-1/2}; dt_mat: time since the last material
     update (np.inf: fully relaxed); dt_prev: the step that moved x from t_{n-1} (work increment).
     """
-    nb_max = FULL_BLOCK
-    nodal = np.empty((3, 8, 3, nb_max))
-    modal = np.empty((3, 8, 3, nb_max))
-    w = np.empty((fb.N_ROWS, nb_max))
-    fn = np.empty((8, 3, nb_max))
+    nb_max = fb.S
+    nodal = np.empty(fb.NODAL_ROWS * nb_max)
+    modal = np.empty(fb.NODAL_ROWS * nb_max)
+    w = np.empty(fb.N_ROWS * nb_max)
+    fn = np.empty(24 * nb_max)
     Fs = np.empty((3, 3, 8 * nb_max))
     res = np.empty((N_OUT, 8 * nb_max))
     for i0 in range(first, last, nb_max):
@@ -125,37 +120,39 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
             fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
+        fb.element_sums(nb, w)
         fb.f_bar(w, nb, Fs)
         update_block(params, state, 8 * i0, 8 * nb, Fs, dt_mat, res)
         fb.element_response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w)
         fb.nodal_forces(res, nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]
-            if w[fb.EL_BAD, k] != 0.0:
+            if w[fb.ix(fb.EL_BAD, k)] != 0.0:
                 out.status[ge] = INVERTED
                 continue
-            _store(out, ge, fn, k, nodal, dt_prev, w[fb.EL_OLD_DOT, k], w[fb.EL_C, k],
-                   w[fb.EL_STORED, k], 0.0, w[fb.EL_RATE, k], w[fb.EL_STRAIN, k], w[fb.EL_DT, k])
+            _store(out, ge, fn, k, nodal, dt_prev, w[fb.ix(fb.EL_OLD_DOT, k)],
+                   w[fb.ix(fb.EL_C, k)], w[fb.ix(fb.EL_STORED, k)], 0.0, w[fb.ix(fb.EL_RATE, k)],
+                   w[fb.ix(fb.EL_STRAIN, k)], w[fb.ix(fb.EL_DT, k)])
 
 
 @njit(nogil=True, cache=True)
 def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
                   dt_mat, dt_prev, B, V0, gamma, hg_stiffness, out):
     """One cycle of the ``reduced`` element (1 point + FB stiffness hourglass) over
-    ``elems[first:last]`` (state point of element i: i), in blocks of :data:`REDUCED_BLOCK`
-    elements, each stage vectorised across the block (:mod:`cordsim.solver.reduced_block`):
-    gather, kinematics, the law at the block's points in one call, hourglass displacements,
-    element response and forces; then per element the status and the tail shared with
-    :func:`full_cycle`.
+    ``elems[first:last]`` (state point of element i: i), in blocks of
+    :data:`cordsim.solver.full_block.S` elements, each stage vectorised across the block
+    (:mod:`cordsim.solver.reduced_block`): gather, kinematics, the law at the block's points in
+    one call, hourglass displacements, element response and forces; then per element the status
+    and the tail shared with :func:`full_cycle`.
 
     B, V0, gamma: reference mean gradient, volume and hourglass vectors (global element index);
     hg_stiffness: per-element hourglass spring constant, N/m. Other arguments as
     :func:`full_cycle`.
     """
-    nb_max = REDUCED_BLOCK
-    nodal = np.empty((3, 8, 3, nb_max))
-    w = np.empty((rb.N_ROWS, nb_max))
-    fn = np.empty((8, 3, nb_max))
+    nb_max = fb.S
+    nodal = np.empty(fb.NODAL_ROWS * nb_max)
+    w = np.empty(rb.N_ROWS * nb_max)
+    fn = np.empty(24 * nb_max)
     Fs = np.empty((3, 3, nb_max))
     res = np.empty((N_OUT, nb_max))
     for i0 in range(first, last, nb_max):
@@ -169,12 +166,12 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
         rb.nodal_forces(nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]
-            if not w[rb.R_J, k] > 0.0:
+            if not w[fb.ix(rb.R_J, k)] > 0.0:
                 out.status[ge] = INVERTED
                 continue
-            _store(out, ge, fn, k, nodal, dt_prev, w[fb.EL_OLD_DOT, k], w[rb.R_C, k],
-                   w[rb.R_STORED, k], w[rb.R_HG, k], w[rb.R_RATE, k], w[rb.R_STRAIN, k],
-                   w[rb.R_DT, k])
+            _store(out, ge, fn, k, nodal, dt_prev, w[fb.ix(fb.EL_OLD_DOT, k)],
+                   w[fb.ix(rb.R_C, k)], w[fb.ix(rb.R_STORED, k)], w[fb.ix(rb.R_HG, k)],
+                   w[fb.ix(rb.R_RATE, k)], w[fb.ix(rb.R_STRAIN, k)], w[fb.ix(rb.R_DT, k)])
 
 
 #: the same kernels without the disk cache, for laws whose parameter type is not the package's

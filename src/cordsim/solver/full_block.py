@@ -1,24 +1,29 @@
 """Kinematics and nodal forces of the ``full`` hex8 element (2x2x2 Gauss points, F-bar) for a
 block of elements at once, vectorised across the block's elements.
 
-Every array here has the element of the block (the lane, k < nb) as its last index, and every
-per-lane loop has a body of plain arithmetic on scalars, so LLVM turns it into SIMD code the way
-it does the material laws (:mod:`cordsim.materials.dispatch`; docs/performance.md): in
+Every block array is flat, row-major with the element of the block (the lane, k < nb) last and a
+row stride :data:`S` fixed at compile time (:func:`ix`, :func:`nx`), and every per-lane loop has
+a body of plain arithmetic on scalars, so LLVM turns it into SIMD code the way it does the
+material laws (:mod:`cordsim.materials.dispatch`; docs/performance.md): in
 :data:`cordsim.materials.jit.block` functions (no NRT, NumPy error model), elementary functions
-from :mod:`cordsim.materials.vecmath`, one array per kind of output. The arithmetic of each lane
-is that of one element processed on its own (same operations, same order), so the result does not
-depend on which elements share a block.
+from :mod:`cordsim.materials.vecmath`. Two rules keep the vector loops fast, each measured
+(docs/performance.md, item 11): the fixed stride lets LLVM treat all rows of an array as one
+address range, so a vectorised loop needs one run-time overlap check per pair of arrays (with a
+run-time row stride every row was a range of its own, and the hundreds of pairwise checks cost
+more than the loop); and no vectorised loop reads and writes the same element row (sums over the
+Gauss points are taken in separate passes or in registers). The arithmetic of each lane is that
+of one element processed on its own (same operations, same order), so the result does not depend
+on which elements share a block.
 
 The kinematics run in the trilinear modal basis (:data:`cordsim.solver.hex8.MODES`): nodal
 coordinates and velocities are transformed once per element into 8 modes, after which each Gauss
 point's dX/dxi, dx/dxi and dv/dxi cost 27 multiply-adds each, and the nodal forces are gathered
 back from 7 modal sums (f_a = sum_g sum_k dN_a/dxi_k P_gk, P_g = dv_g (dx/dxi)^-1 sigma_g).
 
-Arrays (B = the block capacity):
-``nodal`` (3, 8, 3, B): X, x, v at the 8 nodes; ``modal`` (3, 8, 3, B): their modal coefficients;
-``w`` (N_ROWS, B): the work rows, per Gauss point g rows ``N_PT g + PT_*``, then per element rows
-``EL_*`` (one array: LLVM's run-time overlap checks of a vectorised loop failed, and the scalar
-fallback ran, with the point and element rows in two arrays); ``fn`` (8, 3, B): nodal forces.
+Arrays (rows of :data:`S` lanes): ``nodal`` (:data:`NODAL_ROWS`): X, x, v at the 8 nodes, row
+(f 8 + a) 3 + i; ``modal`` (the same rows): their modal coefficients (mode 0, the mean, is not
+needed); ``w`` (:data:`N_ROWS`): per Gauss point g the rows ``N_PT g + PT_*``, then the element
+rows ``EL_*``; ``fn`` (24): nodal forces, row 3 a + d.
 """
 
 from __future__ import annotations
@@ -32,10 +37,15 @@ from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.jit import block, point
 from cordsim.solver.hex8 import FACES, GAUSS_XI, MODES
 
+#: lanes per block and the row stride of every block array (a compile-time constant; 64 was
+#: the fastest of 16 / 32 / 64 / 128 elements, docs/performance.md)
+S = 64
+
 #: rows of Gauss point g (from N_PT g): (dx/dxi)^-1 (9, row-major), J = det F, the reference
-#: weight det(dX/dxi), F (9, row-major)
-PT_JXINV, PT_J, PT_W, PT_F = 0, 9, 10, 11
-N_PT = 20
+#: weight det(dX/dxi), F (9, row-major), L det(dx/dxi) (9, row-major), det(dx/dxi), the F-bar
+#: factor (J_mean / J)^(1/3)
+PT_JXINV, PT_J, PT_W, PT_F, PT_LDV, PT_DV, PT_BAR = 0, 9, 10, 11, 20, 29, 30
+N_PT = 31
 
 #: element rows: element-mean velocity gradient (9), deformation gradient (9), current and
 #: reference volume, inverted flag, the f^n . dx work term, modal force sums Q[m, d] (m = 1..7,
@@ -48,46 +58,67 @@ EL_C, EL_STORED, EL_QV, EL_DT, EL_RATE, EL_STRAIN, EL_MASS_SCALE = (
     _E + 43, _E + 44, _E + 45, _E + 46, _E + 47, _E + 48, _E + 49)
 #: rows of the block's work array ``w``: 8 x N_PT point rows, then the element rows
 N_ROWS = _E + 50
+#: rows of ``nodal`` and ``modal``: 3 fields x 8 nodes (modes) x 3 components
+NODAL_ROWS = 72
+
+
+@point
+def ix(row, k):
+    """Index of lane ``k`` of row ``row`` in a flat block array (unsigned, so that the address is
+    affine in k: no negative-index wrap-around). Inside a lane loop ``row`` must be a
+    compile-time constant; a run-time row is a base computed before the loop, ``base = ix(row,
+    0)``, and the loop indexes ``base + np.uint64(offset * S) + uk`` written out (LLVM left loops
+    scalar that had to bound an unsigned product of a run-time row, and one that took the same
+    sum from a helper)."""
+    return np.uint64(row * S) + np.uint64(k)
+
+
+@point
+def nx(f, a, i, k):
+    """Index of lane ``k`` of field ``f`` (0: X, 1: x, 2: v), node or mode ``a``, component ``i``
+    in ``nodal`` or ``modal``."""
+    return ix((f * 8 + a) * 3 + i, k)
 
 
 @block
 def gather(hexes, elems, i0, nb, X, x, v, force, mass_scale, dt_prev, nodal, w):
-    """Nodal X, x, v of elements ``elems[i0 : i0 + nb]`` into ``nodal``, the old work term
-    f^n . v dt and the mass-scaling factor into ``el``, and the per-element accumulators
-    zeroed (the vectorised stages read only block arrays: an indirect read would leave LLVM
-    unable to bound their accesses)."""
+    """Nodal X, x, v of elements ``elems[i0 : i0 + nb]`` into ``nodal``, and the old work term
+    f^n . v dt and the mass-scaling factor into ``w`` (the vectorised stages read only block
+    arrays: an indirect read would leave LLVM unable to bound their accesses)."""
     for k in range(nb):
         ge = elems[i0 + k]
-        w[EL_MASS_SCALE, k] = mass_scale[ge]
+        w[ix(EL_MASS_SCALE, k)] = mass_scale[ge]
         dot = 0.0
         for a in range(8):
             nd = hexes[ge, a]
             for i in range(3):
-                nodal[0, a, i, k] = X[nd, i]
-                nodal[1, a, i, k] = x[nd, i]
-                nodal[2, a, i, k] = v[nd, i]
+                nodal[nx(0, a, i, k)] = X[nd, i]
+                nodal[nx(1, a, i, k)] = x[nd, i]
+                nodal[nx(2, a, i, k)] = v[nd, i]
                 dot += force[ge, a, i] * v[nd, i] * dt_prev
-        w[EL_OLD_DOT, k] = dot
-    for r in range(EL_L, EL_OLD_DOT):
-        for k in range(nb):
-            w[r, k] = 0.0
-    for r in range(EL_Q, EL_Q + 21):
-        for k in range(nb):
-            w[r, k] = 0.0
+        w[ix(EL_OLD_DOT, k)] = dot
+
+
+@point
+def _mode(nodal, base, m, k):
+    """1/8 sum_a MODES[m, a] nodal[f, a, i] of lane ``k`` (``base``: row (8 f) 3 + i), a = 0..7
+    in order."""
+    def term(a):
+        return 0.125 * MODES[m, a] * nodal[base + np.uint64(3 * a * S) + np.uint64(k)]
+    return (0.0 + term(0) + term(1) + term(2) + term(3) + term(4) + term(5) + term(6)
+            + term(7))
 
 
 @block
 def to_modes(nodal, nb, modal):
-    """modal[f, m, i] = 1/8 sum_a MODES[m, a] nodal[f, a, i] (exact scaling: MODES is +-1)."""
+    """modal[f, m, i] = 1/8 sum_a MODES[m, a] nodal[f, a, i] for the modes m = 1..7 (exact
+    scaling: MODES is +-1)."""
     for f in range(3):
-        for m in range(8):
+        for m in range(1, 8):
             for i in range(3):
+                base, out = nx(f, 0, i, 0), nx(f, m, i, 0)
                 for k in range(nb):
-                    modal[f, m, i, k] = 0.0
-                for a in range(8):
-                    w = 0.125 * MODES[m, a]
-                    for k in range(nb):
-                        modal[f, m, i, k] += w * nodal[f, a, i, k]
+                    modal[out + np.uint64(k)] = _mode(nodal, base, m, k)
 
 
 @point
@@ -95,8 +126,9 @@ def _natural_gradient(modal, f, k, p, q, r):
     """du_i/dxi_j (row-major 9-tuple) of field ``f`` at the natural point (p, q, r):
     d/dxi = c1 + c6 eta + c5 zeta + c7 eta zeta, and cyclically (hex8.MODES order)."""
     def row(i):
-        c1, c2, c3 = modal[f, 1, i, k], modal[f, 2, i, k], modal[f, 3, i, k]
-        c4, c5, c6, c7 = modal[f, 4, i, k], modal[f, 5, i, k], modal[f, 6, i, k], modal[f, 7, i, k]
+        c1, c2, c3 = modal[nx(f, 1, i, k)], modal[nx(f, 2, i, k)], modal[nx(f, 3, i, k)]
+        c4, c5 = modal[nx(f, 4, i, k)], modal[nx(f, 5, i, k)]
+        c6, c7 = modal[nx(f, 6, i, k)], modal[nx(f, 7, i, k)]
         return (c1 + c6 * q + c5 * r + c7 * q * r, c2 + c6 * p + c4 * r + c7 * p * r,
                 c3 + c5 * p + c4 * q + c7 * p * q)
     a, b, c = row(0), row(1), row(2)
@@ -129,43 +161,89 @@ def _product(A, B):
 @block
 def gauss_point(modal, g, p, q, r, nb, w):
     """Kinematics at Gauss point ``g`` = (p, q, r) of every element of the block: the point's
-    rows, and the volume-weighted sums of L and F, the volumes and the inverted flag
-    (J <= 0 or NaN) in ``el``."""
+    rows (:data:`PT_JXINV` ...)."""
+    row = ix(N_PT * g, 0)
     for k in range(nb):
+        uk = np.uint64(k)
         w0, J0inv = det_inverse(_natural_gradient(modal, 0, k, p, q, r))
         jx = _natural_gradient(modal, 1, k, p, q, r)
         dv, jxinv = det_inverse(jx)  # det(dx/dxi): the current volume weight of the point
-        J = dv / w0
         F = _product(jx, J0inv)
         L = _product(_natural_gradient(modal, 2, k, p, q, r), jxinv)
         for n in range(9):
-            w[N_PT * g + PT_JXINV + n, k] = jxinv[n]
-            w[N_PT * g + PT_F + n, k] = F[n]
-            w[EL_L + n, k] += L[n] * dv
-            w[EL_FM + n, k] += F[n] * w0
-        w[N_PT * g + PT_J, k] = J
-        w[N_PT * g + PT_W, k] = w0
-        w[EL_V, k] += dv
-        w[EL_V0, k] += w0
-        w[EL_BAD, k] = w[EL_BAD, k] if J > 0.0 else 1.0
+            w[row + np.uint64((PT_JXINV + n) * S) + uk] = jxinv[n]
+            w[row + np.uint64((PT_F + n) * S) + uk] = F[n]
+            w[row + np.uint64((PT_LDV + n) * S) + uk] = L[n] * dv
+        w[row + np.uint64(PT_J * S) + uk] = dv / w0
+        w[row + np.uint64(PT_W * S) + uk] = w0
+        w[row + np.uint64(PT_DV * S) + uk] = dv
+
+
+@point
+def _point_sum(w, base, k):
+    """sum_g w[N_PT g + row] of lane ``k`` (``base``: the row's), g = 0..7 in order."""
+    def term(g):
+        return w[base + np.uint64(N_PT * g * S) + np.uint64(k)]
+    return (0.0 + term(0) + term(1) + term(2) + term(3) + term(4) + term(5) + term(6)
+            + term(7))
+
+
+@point
+def _weighted_sum(w, base, k):
+    """sum_g w[N_PT g + row] det(dX/dxi)_g of lane ``k`` (``base``: the row's), g = 0..7 in
+    order."""
+    def term(g):
+        return w[base + np.uint64(N_PT * g * S) + np.uint64(k)] * w[ix(N_PT * g + PT_W, k)]
+    return (0.0 + term(0) + term(1) + term(2) + term(3) + term(4) + term(5) + term(6)
+            + term(7))
+
+
+@point
+def _flag_inverted(w, k):
+    """1.0 if some Gauss point of lane ``k`` has J <= 0 (or NaN), else 0.0."""
+    def ok(g):
+        return w[ix(N_PT * g + PT_J, k)] > 0.0
+    return 0.0 if (ok(0) and ok(1) and ok(2) and ok(3) and ok(4) and ok(5) and ok(6)
+                   and ok(7)) else 1.0
+
+
+@block
+def element_sums(nb, w):
+    """Per element of the block, over its Gauss points: the volume-weighted sums of L and F,
+    the current and reference volumes and the inverted flag (some J <= 0 or NaN)."""
+    for n in range(9):
+        ldv, f, el_l, el_fm = ix(PT_LDV + n, 0), ix(PT_F + n, 0), ix(EL_L + n, 0), ix(EL_FM + n, 0)
+        for k in range(nb):
+            uk = np.uint64(k)
+            w[el_l + uk] = _point_sum(w, ldv, k)
+            w[el_fm + uk] = _weighted_sum(w, f, k)
+    for k in range(nb):
+        w[ix(EL_V, k)] = _point_sum(w, ix(PT_DV, 0), k)
+        w[ix(EL_V0, k)] = _point_sum(w, ix(PT_W, 0), k)
+        w[ix(EL_BAD, k)] = _flag_inverted(w, k)
 
 
 @block
 def f_bar(w, nb, Fs):
     """F_bar = (J_mean / J)^(1/3) F of point g of element k into ``Fs[:, :, 8 k + g]``
-    (J_mean = V / V0; an inverted element gets F = I, so the law stays finite)."""
+    (J_mean = V / V0; an inverted element gets F = I, so the law stays finite). The factors
+    first, vectorised; then the copy, whose stores to the point-major ``Fs`` would be scattered
+    in a loop over lanes (slower vectorised than scalar)."""
     for g in range(8):
+        row = ix(N_PT * g, 0)
         for k in range(nb):
-            # loads first, then selects: a load under a condition leaves LLVM unable to bound it
-            bad = w[EL_BAD, k] != 0.0
-            ratio = w[EL_V, k] / w[EL_V0, k] / w[N_PT * g + PT_J, k]
-            s = vecmath.exp(vecmath.log(ratio) / 3.0)
-            F = (w[N_PT * g + PT_F, k], w[N_PT * g + PT_F + 1, k], w[N_PT * g + PT_F + 2, k],
-                 w[N_PT * g + PT_F + 3, k], w[N_PT * g + PT_F + 4, k], w[N_PT * g + PT_F + 5, k],
-                 w[N_PT * g + PT_F + 6, k], w[N_PT * g + PT_F + 7, k], w[N_PT * g + PT_F + 8, k])
-            j = np.uint64(8) * np.uint64(k) + np.uint64(g)  # unsigned: affine, no wrap-around
+            uk = np.uint64(k)
+            ratio = w[ix(EL_V, k)] / w[ix(EL_V0, k)] / w[row + np.uint64(PT_J * S) + uk]
+            w[row + np.uint64(PT_BAR * S) + uk] = vecmath.exp(vecmath.log(ratio) / 3.0)
+    for k in range(nb):
+        bad = w[ix(EL_BAD, k)] != 0.0
+        for g in range(8):
+            row = N_PT * g
+            s = w[ix(row + PT_BAR, k)]
+            j = np.uint64(8) * np.uint64(k) + np.uint64(g)
             for n in range(9):
-                Fs[n // 3, n % 3, j] = (1.0 if n % 4 == 0 else 0.0) if bad else s * F[n]
+                Fs[n // 3, n % 3, j] = (1.0 if n % 4 == 0 else 0.0) if bad else (
+                    s * w[ix(row + PT_F + n, k)])
 
 
 @point
@@ -174,12 +252,12 @@ def length_scale(nodal, k, volume):
     amax = 0.0
     for f in range(6):
         p0, p1, p2, p3 = FACES[f, 0], FACES[f, 1], FACES[f, 2], FACES[f, 3]
-        d1x = nodal[1, p2, 0, k] - nodal[1, p0, 0, k]
-        d1y = nodal[1, p2, 1, k] - nodal[1, p0, 1, k]
-        d1z = nodal[1, p2, 2, k] - nodal[1, p0, 2, k]
-        d2x = nodal[1, p3, 0, k] - nodal[1, p1, 0, k]
-        d2y = nodal[1, p3, 1, k] - nodal[1, p1, 1, k]
-        d2z = nodal[1, p3, 2, k] - nodal[1, p1, 2, k]
+        d1x = nodal[nx(1, p2, 0, k)] - nodal[nx(1, p0, 0, k)]
+        d1y = nodal[nx(1, p2, 1, k)] - nodal[nx(1, p0, 1, k)]
+        d1z = nodal[nx(1, p2, 2, k)] - nodal[nx(1, p0, 2, k)]
+        d2x = nodal[nx(1, p3, 0, k)] - nodal[nx(1, p1, 0, k)]
+        d2y = nodal[nx(1, p3, 1, k)] - nodal[nx(1, p1, 1, k)]
+        d2z = nodal[nx(1, p3, 2, k)] - nodal[nx(1, p1, 2, k)]
         cx, cy, cz = d1y * d2z - d1z * d2y, d1z * d2x - d1x * d2z, d1x * d2y - d1y * d2x
         amax = max(amax, 0.5 * math.sqrt(cx * cx + cy * cy + cz * cz))
     return volume / amax
@@ -221,76 +299,113 @@ def element_response(res, nodal, nb, density, q1, q2, w):
     the largest sound speed, stored energy, mean L and F, bulk viscosity (LS-DYNA, in
     compression), stable step, effective strain rate and max principal strain, into ``el``."""
     for k in range(nb):
-        ms = w[EL_MASS_SCALE, k]
+        ms = w[ix(EL_MASS_SCALE, k)]
         cmax = 0.0
         stored = 0.0
         for g in range(8):
             j = np.uint64(8 * k + g)  # unsigned: affine address (no negative-index wrap-around)
             cmax = max(cmax, res[6, j])
-            stored += res[7, j] * w[N_PT * g + PT_W, k]
-        V, V0 = w[EL_V, k], w[EL_V0, k]
-        L = (w[EL_L, k] / V, w[EL_L + 1, k] / V, w[EL_L + 2, k] / V,
-             w[EL_L + 3, k] / V, w[EL_L + 4, k] / V, w[EL_L + 5, k] / V,
-             w[EL_L + 6, k] / V, w[EL_L + 7, k] / V, w[EL_L + 8, k] / V)
-        Fm = (w[EL_FM, k] / V0, w[EL_FM + 1, k] / V0, w[EL_FM + 2, k] / V0,
-              w[EL_FM + 3, k] / V0, w[EL_FM + 4, k] / V0, w[EL_FM + 5, k] / V0,
-              w[EL_FM + 6, k] / V0, w[EL_FM + 7, k] / V0, w[EL_FM + 8, k] / V0)
+            stored += res[7, j] * w[ix(N_PT * g + PT_W, k)]
+        V, V0 = w[ix(EL_V, k)], w[ix(EL_V0, k)]
+        L = (w[ix(EL_L, k)] / V, w[ix(EL_L + 1, k)] / V, w[ix(EL_L + 2, k)] / V,
+             w[ix(EL_L + 3, k)] / V, w[ix(EL_L + 4, k)] / V, w[ix(EL_L + 5, k)] / V,
+             w[ix(EL_L + 6, k)] / V, w[ix(EL_L + 7, k)] / V, w[ix(EL_L + 8, k)] / V)
+        Fm = (w[ix(EL_FM, k)] / V0, w[ix(EL_FM + 1, k)] / V0, w[ix(EL_FM + 2, k)] / V0,
+              w[ix(EL_FM + 3, k)] / V0, w[ix(EL_FM + 4, k)] / V0, w[ix(EL_FM + 5, k)] / V0,
+              w[ix(EL_FM + 6, k)] / V0, w[ix(EL_FM + 7, k)] / V0, w[ix(EL_FM + 8, k)] / V0)
         div_v = L[0] + L[4] + L[8]
         length = length_scale(nodal, k, V)
         cs = cmax / math.sqrt(ms)
         rho = density * ms
         qv, Qdt = bulk_viscosity(rho, length, cs, div_v, q1, q2)
-        w[EL_C, k] = cmax
-        w[EL_STORED, k] = stored
-        w[EL_QV, k] = qv
-        w[EL_DT, k] = length / (Qdt + math.sqrt(Qdt * Qdt + cs * cs))
-        w[EL_RATE, k] = effective_rate(L)
-        w[EL_STRAIN, k] = principal_strain(Fm)
+        w[ix(EL_C, k)] = cmax
+        w[ix(EL_STORED, k)] = stored
+        w[ix(EL_QV, k)] = qv
+        w[ix(EL_DT, k)] = length / (Qdt + math.sqrt(Qdt * Qdt + cs * cs))
+        w[ix(EL_RATE, k)] = effective_rate(L)
+        w[ix(EL_STRAIN, k)] = principal_strain(Fm)
 
 
 @point
-def _stress_row(w, g, e, k, dv, s0, s1, s2, s3, s4, s5):
-    """Row ``e`` (natural direction) of P = dv (dx/dxi)^-1 sigma at point ``g`` of element ``k``."""
-    j0 = w[N_PT * g + PT_JXINV + 3 * e, k] * dv
-    j1 = w[N_PT * g + PT_JXINV + 3 * e + 1, k] * dv
-    j2 = w[N_PT * g + PT_JXINV + 3 * e + 2, k] * dv
+def _stress_row(w, row, e, k, dv, s0, s1, s2, s3, s4, s5):
+    """Row ``e`` (natural direction) of P = dv (dx/dxi)^-1 sigma at the point whose rows start at
+    ``row``, lane ``k``."""
+    j0 = w[ix(row + PT_JXINV + 3 * e, k)] * dv
+    j1 = w[ix(row + PT_JXINV + 3 * e + 1, k)] * dv
+    j2 = w[ix(row + PT_JXINV + 3 * e + 2, k)] * dv
     return j0 * s0 + j1 * s3 + j2 * s5, j0 * s3 + j1 * s1 + j2 * s4, j0 * s5 + j1 * s4 + j2 * s2
 
 
 @point
-def _add_modal(w, k, d, P0, P1, P2, p, q, r):
-    """Add column ``d`` of a point's P (rows P0, P1, P2) to the modal sums Q_1..Q_7."""
-    w[EL_Q + d, k] += P0
-    w[EL_Q + 3 + d, k] += P1
-    w[EL_Q + 6 + d, k] += P2
-    w[EL_Q + 9 + d, k] += r * P1 + q * P2
-    w[EL_Q + 12 + d, k] += r * P0 + p * P2
-    w[EL_Q + 15 + d, k] += q * P0 + p * P1
-    w[EL_Q + 18 + d, k] += q * r * P0 + p * r * P1 + p * q * P2
+def _modal_terms(P0, P1, P2, p, q, r):
+    """One column of a point's P (rows P0, P1, P2) as its terms of the modal sums Q_1..Q_7."""
+    return (P0, P1, P2, r * P1 + q * P2, r * P0 + p * P2, q * P0 + p * P1,
+            q * r * P0 + p * r * P1 + p * q * P2)
+
+
+@point
+def _add_point(res, w, g, k, Q):
+    """The modal sums ``Q`` (21-tuple, Q[3 (m - 1) + d]) plus Gauss point ``g``'s terms, P_g =
+    dv (dx/dxi)^-1 (sigma_g - q I)."""
+    p, q, r = GAUSS_XI[g, 0], GAUSS_XI[g, 1], GAUSS_XI[g, 2]
+    row = N_PT * g
+    dv = w[ix(row + PT_J, k)] * w[ix(row + PT_W, k)]
+    qv = w[ix(EL_QV, k)]
+    j = np.uint64(8) * np.uint64(k) + np.uint64(g)
+    s0, s1, s2 = res[0, j] - qv, res[1, j] - qv, res[2, j] - qv
+    s3, s4, s5 = res[3, j], res[4, j], res[5, j]
+    a0, a1, a2 = _stress_row(w, row, 0, k, dv, s0, s1, s2, s3, s4, s5)
+    b0, b1, b2 = _stress_row(w, row, 1, k, dv, s0, s1, s2, s3, s4, s5)
+    c0, c1, c2 = _stress_row(w, row, 2, k, dv, s0, s1, s2, s3, s4, s5)
+    t0 = _modal_terms(a0, b0, c0, p, q, r)
+    t1 = _modal_terms(a1, b1, c1, p, q, r)
+    t2 = _modal_terms(a2, b2, c2, p, q, r)
+    return (Q[0] + t0[0], Q[1] + t1[0], Q[2] + t2[0], Q[3] + t0[1], Q[4] + t1[1], Q[5] + t2[1],
+            Q[6] + t0[2], Q[7] + t1[2], Q[8] + t2[2], Q[9] + t0[3], Q[10] + t1[3],
+            Q[11] + t2[3], Q[12] + t0[4], Q[13] + t1[4], Q[14] + t2[4], Q[15] + t0[5],
+            Q[16] + t1[5], Q[17] + t2[5], Q[18] + t0[6], Q[19] + t1[6], Q[20] + t2[6])
+
+
+@point
+def _store_modal_sums(w, k, Q):
+    """Q into the rows EL_Q.. of lane ``k`` (written out: a loop indexing the tuple compiles to
+    a switch, which keeps the lane loop scalar)."""
+    w[ix(EL_Q, k)], w[ix(EL_Q + 1, k)], w[ix(EL_Q + 2, k)] = Q[0], Q[1], Q[2]
+    w[ix(EL_Q + 3, k)], w[ix(EL_Q + 4, k)], w[ix(EL_Q + 5, k)] = Q[3], Q[4], Q[5]
+    w[ix(EL_Q + 6, k)], w[ix(EL_Q + 7, k)], w[ix(EL_Q + 8, k)] = Q[6], Q[7], Q[8]
+    w[ix(EL_Q + 9, k)], w[ix(EL_Q + 10, k)], w[ix(EL_Q + 11, k)] = Q[9], Q[10], Q[11]
+    w[ix(EL_Q + 12, k)], w[ix(EL_Q + 13, k)], w[ix(EL_Q + 14, k)] = Q[12], Q[13], Q[14]
+    w[ix(EL_Q + 15, k)], w[ix(EL_Q + 16, k)], w[ix(EL_Q + 17, k)] = Q[15], Q[16], Q[17]
+    w[ix(EL_Q + 18, k)], w[ix(EL_Q + 19, k)], w[ix(EL_Q + 20, k)] = Q[18], Q[19], Q[20]
+
+
+@point
+def _node_force(w, a, base, k):
+    """f_ad = 1/8 sum_m MODES[m, a] Q[m, d] of lane ``k`` (``base``: the row of Q[1, d]),
+    m = 1..7 in order."""
+    def term(m):
+        return MODES[m, a] * w[base + np.uint64(3 * (m - 1) * S) + np.uint64(k)]
+    return 0.125 * (0.0 + term(1) + term(2) + term(3) + term(4) + term(5) + term(6) + term(7))
 
 
 @block
 def nodal_forces(res, nb, w, fn):
-    """Internal nodal forces of the block's elements into ``fn``: P_g = dv (dx/dxi)^-1 (sigma_g
-    - q I) summed into the 7 modal sums Q, then f_a = 1/8 sum_m MODES[m, a] Q_m."""
-    for g in range(8):
-        p, q, r = GAUSS_XI[g, 0], GAUSS_XI[g, 1], GAUSS_XI[g, 2]
-        for k in range(nb):
-            dv = w[N_PT * g + PT_J, k] * w[N_PT * g + PT_W, k]
-            qv = w[EL_QV, k]
-            j = np.uint64(8 * k + g)
-            s0, s1, s2 = res[0, j] - qv, res[1, j] - qv, res[2, j] - qv
-            s3, s4, s5 = res[3, j], res[4, j], res[5, j]
-            a0, a1, a2 = _stress_row(w, g, 0, k, dv, s0, s1, s2, s3, s4, s5)
-            b0, b1, b2 = _stress_row(w, g, 1, k, dv, s0, s1, s2, s3, s4, s5)
-            c0, c1, c2 = _stress_row(w, g, 2, k, dv, s0, s1, s2, s3, s4, s5)
-            _add_modal(w, k, 0, a0, b0, c0, p, q, r)
-            _add_modal(w, k, 1, a1, b1, c1, p, q, r)
-            _add_modal(w, k, 2, a2, b2, c2, p, q, r)
+    """Internal nodal forces of the block's elements into ``fn``: the 8 points' P_g summed into
+    the 7 modal sums Q in registers (the points written out: a loop over them inside the lane
+    loop would keep it scalar), then f_a = 1/8 sum_m MODES[m, a] Q_m."""
+    for k in range(nb):
+        Q = (0.0,) * 21
+        Q = _add_point(res, w, 0, k, Q)
+        Q = _add_point(res, w, 1, k, Q)
+        Q = _add_point(res, w, 2, k, Q)
+        Q = _add_point(res, w, 3, k, Q)
+        Q = _add_point(res, w, 4, k, Q)
+        Q = _add_point(res, w, 5, k, Q)
+        Q = _add_point(res, w, 6, k, Q)
+        Q = _add_point(res, w, 7, k, Q)
+        _store_modal_sums(w, k, Q)
     for a in range(8):
         for d in range(3):
+            base, out = ix(EL_Q + d, 0), ix(3 * a + d, 0)
             for k in range(nb):
-                acc = 0.0
-                for m in range(1, 8):
-                    acc += MODES[m, a] * w[EL_Q + 3 * (m - 1) + d, k]
-                fn[a, d, k] = 0.125 * acc
+                fn[out + np.uint64(k)] = _node_force(w, a, base, k)
