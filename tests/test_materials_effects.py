@@ -10,7 +10,9 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import erf
 
-from cordsim.materials import build
+import numba
+
+from cordsim.materials import build, dispatch
 from cordsim.materials.uniaxial import uniaxial_response
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0,
@@ -277,6 +279,21 @@ def test_variants_are_objective(spec):
                                    rtol=0, atol=1e-10 * scale)
     np.testing.assert_allclose(cr, c, rtol=1e-12)
     np.testing.assert_allclose(wr, w, rtol=1e-10)
+
+
+@pytest.mark.parametrize("spec", [with_(CORD, damage=DAMAGE, drainage=DRAINAGE),
+                                  with_(PIA, failure=FAILURE)], ids=["cord", "pia"])
+def test_variant_block_loop_vectorises(spec):
+    """The solver's loop over a block of points compiles to vector code with every variant: a
+    libm call in a variant (damage had math.erf) keeps it scalar, 4-5x slower per point."""
+    mat = build(spec)
+    dispatch.register(mat.params, mat.kernel)
+    n = 8
+    args = (mat.params, mat.new_state(n), 0, n, np.repeat(np.eye(3)[:, :, None], n, axis=2),
+            DT, np.empty((dispatch.N_OUT, n)))
+    loop = dispatch._block_loop_uncached  # compiled here, so its IR is at hand
+    loop(*args)
+    assert " x double>" in loop.inspect_llvm(tuple(numba.typeof(a) for a in args))
 
 
 @pytest.mark.slow

@@ -34,7 +34,8 @@ def _loop(f):
     return loop
 
 
-_LOOPS = {name: _loop(getattr(vm, name)) for name in ("exp", "expm1", "log", "log1p", "acos")}
+_LOOPS = {name: _loop(getattr(vm, name))
+          for name in ("exp", "expm1", "log", "log1p", "acos", "erf")}
 
 
 @njit
@@ -278,10 +279,41 @@ def test_cos_sin_special():
 
 
 # --------------------------------------------------------------------------------------------
+# erf
+
+
+def test_erf_accuracy(rng):
+    """Against libm's erf (itself < 1 ulp): both branches, the switch at 1 and the clamp at 6,
+    and tiny arguments."""
+    x = np.concatenate([
+        rng.uniform(-7.0, 7.0, N),
+        rng.uniform(-1.5, 1.5, N),
+        _signed_logspace(rng, -300, 0.8),
+        np.linspace(1.0 - 1e-6, 1.0 + 1e-6, 2001),
+        np.linspace(5.9, 6.1, 2001),
+    ])
+    ref = np.array([math.erf(v) for v in x])
+    assert _max_ulps(_apply("erf", x), ref) <= 2.0
+
+
+def test_erf_is_odd(rng):
+    x = rng.uniform(0.0, 7.0, 10_000)
+    assert np.array_equal(_apply("erf", -x), -_apply("erf", x))
+
+
+@pytest.mark.parametrize("x, expected", [
+    (0.0, 0.0), (-0.0, -0.0), (math.inf, 1.0), (-math.inf, -1.0), (math.nan, math.nan),
+    (6.0, 1.0), (30.0, 1.0), (-30.0, -1.0), (1e-300, 2.0 / math.sqrt(math.pi) * 1e-300),
+])
+def test_erf_special(x, expected):
+    assert _same(vm.erf(x), expected)
+
+
+# --------------------------------------------------------------------------------------------
 # compiled form
 
 
-@pytest.mark.parametrize("name", ["exp", "expm1", "log", "log1p", "acos", "cos_sin"])
+@pytest.mark.parametrize("name", ["exp", "expm1", "log", "log1p", "acos", "cos_sin", "erf"])
 def test_loop_vectorises(name):
     """A loop over an array that calls the function compiles to vector code (SSE2 on any
     x86-64 gives <2 x double>; AVX2/AVX-512 wider): nothing in it is a libm call, a branch
@@ -296,11 +328,12 @@ def test_loop_vectorises(name):
     assert " x double>" in llvm_ir
 
 
-@pytest.mark.parametrize("name", ["exp", "expm1", "log", "log1p", "acos", "cos_sin"])
+@pytest.mark.parametrize("name", ["exp", "expm1", "log", "log1p", "acos", "cos_sin", "erf"])
 def test_scalar_call_matches_loop(name, rng):
     """The vectorised loop and the scalar function give the same bits (no FMA contraction)."""
     x = {"acos": rng.uniform(-1.0, 1.0, 500), "log": 10.0 ** rng.uniform(-300, 300, 500),
          "log1p": rng.uniform(-0.9, 5.0, 500), "cos_sin": rng.uniform(-4.0, 4.0, 500),
+         "erf": rng.uniform(-7.0, 7.0, 500),
          }.get(name, rng.uniform(-30.0, 30.0, 500))
     f = getattr(vm, name)
     scalar = np.array([f(v) for v in x])
@@ -310,7 +343,7 @@ def test_scalar_call_matches_loop(name, rng):
 
 _CACHE_PROBE = (
     "from cordsim.materials import vecmath as v\n"
-    "f = (v.exp, v.expm1, v.log, v.log1p, v.acos, v.cos_sin)\n"
+    "f = (v.exp, v.expm1, v.log, v.log1p, v.acos, v.cos_sin, v.erf)\n"
     "print([g(0.5) for g in f])\n"
     "print(min(sum(g.stats.cache_hits.values()) for g in f))\n"
 )

@@ -28,6 +28,7 @@ from typing import NamedTuple
 
 from numba import njit
 
+from cordsim.materials import vecmath
 from cordsim.materials.params import DamageSpec
 from cordsim.materials.tensor import right_cauchy_green
 
@@ -52,7 +53,7 @@ def make_params(spec: DamageSpec) -> DamageParams | None:
 @njit(cache=True, inline="always")
 def erf_integral(z: float) -> float:
     """Gi(z) = int_0^z erf(t) dt = z erf z + (exp(-z^2) - 1) / sqrt(pi)."""
-    return z * math.erf(z) + math.expm1(-z * z) / _SQRT_PI
+    return z * vecmath.erf(z) + vecmath.expm1(-z * z) / _SQRT_PI
 
 
 @njit(cache=True, inline="always")
@@ -78,8 +79,8 @@ def soften(p, W_max, q, F, S_iso, m, w_iso, shear_factor):
     W_max[0, q] = w_max
     c = p.energy_scale + p.beta * w_max
     y = (w_max - w_iso) / c
-    eta = 1.0 - p.softening * math.erf(y)
-    d_eta = p.softening * 2.0 / (c * _SQRT_PI) * math.exp(-y * y)
+    eta = 1.0 - p.softening * vecmath.erf(y)
+    d_eta = p.softening * 2.0 / (c * _SQRT_PI) * vecmath.exp(-y * y)
     m_out = m + shear_factor * d_eta * kirchhoff_square_trace(F, S_iso)
     w_out = w_iso - p.softening * c * (erf_integral(w_max / c) - erf_integral(y))
     S = (eta * S_iso[0], eta * S_iso[1], eta * S_iso[2],

@@ -31,8 +31,11 @@ from numba import njit
 llvm.set_option("cordsim", "-runtime-memory-check-threshold=4096")
 llvm.set_option("cordsim", "-vectorize-memory-check-threshold=4096")
 
+#: compile options of point-level code (also those of overloads that generate it)
+POINT_OPTIONS = {"_nrt": False, "error_model": "numpy", "forceinline": True}
+
 #: decorator for point-level law functions: cached, no reference counting, inlined
-point = njit(cache=True, _nrt=False, error_model="numpy", forceinline=True)
+point = njit(cache=True, **POINT_OPTIONS)
 
 #: decorator for loops over a block of points that call ``point`` functions
 block = njit(cache=True, _nrt=False, error_model="numpy")

@@ -1,34 +1,37 @@
 """Vectorisable replacements for libm in the per-point law code: ``exp``, ``expm1``, ``log``,
-``log1p``, ``acos`` and ``cos_sin`` written in plain float64 arithmetic (+ - * and division,
-``math.sqrt``, comparisons folded into selects, and float/int bit reinterpretation for 2**n and
-the exponent/mantissa split), so that LLVM can inline them into a loop over a block of
+``log1p``, ``acos``, ``cos_sin`` and ``erf`` written in plain float64 arithmetic (+ - * and
+division, ``math.sqrt``, comparisons folded into selects, and float/int bit reinterpretation for
+2**n and the exponent/mantissa split), so that LLVM can inline them into a loop over a block of
 integration points and turn that loop into SSE2/AVX2/AVX-512 code; ``math.exp`` and friends
 compile to scalar libm calls, which keep such loops scalar (Numba's SVML path is not available
 here). Each function is a Cody-Waite range reduction followed by a polynomial whose coefficients
 are derived at import in exact rational arithmetic (Taylor series economised on the reduced
-interval by Chebyshev truncation, then rounded to float64). Measured against NumPy's libm
-(tests/test_vecmath.py): exp <= 2 ulp for |x| <= 708 (gradual underflow below), expm1 and
-log1p <= 3 ulp, log <= 2 ulp (subnormal inputs included), acos absolute error <= 2e-16*pi on
-[-1, 1], cos_sin absolute error <= 2 ulp of 1 for |x| <= 4; the measured maxima are 1 ulp
-(0.5 ulp of 1 for cos_sin). ``point`` compiles with the NumPy error model, so ``/`` is a bare
-IEEE division (the Python model's zero test and raise alone would keep a loop scalar). Without
-fast-math LLVM does not contract to FMA, so the vectorised and the scalar code give identical
-bits.
+interval by Chebyshev truncation, then rounded to float64; erf's second branch interpolates a
+function without a handy series, in 80-digit decimal arithmetic). Measured against NumPy's and
+Python's libm (tests/test_vecmath.py): exp <= 2 ulp for |x| <= 708 (gradual underflow below),
+expm1 and log1p <= 3 ulp, log <= 2 ulp (subnormal inputs included), acos absolute error
+<= 2e-16*pi on [-1, 1], cos_sin absolute error <= 2 ulp of 1 for |x| <= 4, erf <= 2 ulp; the
+measured maxima are 1 ulp (0.5 ulp of 1 for cos_sin; 2 ulp for erf below 1). ``point`` compiles
+with the NumPy error model, so ``/`` is a bare IEEE division (the Python model's zero test and
+raise alone would keep a loop scalar). Without fast-math LLVM does not contract to FMA, so the
+vectorised and the scalar code give identical bits.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
+from decimal import Decimal, localcontext
 from fractions import Fraction
 
 import numpy as np
 from llvmlite import ir
 from numba import types
-from numba.extending import intrinsic
+from numba.extending import intrinsic, overload
 
-from cordsim.materials.jit import point
+from cordsim.materials.jit import POINT_OPTIONS, point
 
-__all__ = ["exp", "expm1", "log", "log1p", "acos", "cos_sin"]
+__all__ = ["exp", "expm1", "log", "log1p", "acos", "cos_sin", "erf"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -133,6 +136,54 @@ def _economise(c: list, lo: float, hi: float, deg: int) -> tuple[float, ...]:
     return tuple(float(v) for v in _compose_linear(q, -mid / half, 1 / half))
 
 
+def _chebyshev_fit(f, lo: Fraction, hi: Fraction, deg: int) -> tuple[float, ...]:
+    """Coefficients a_0 .. a_deg, in powers of u = (x - mid) / half, of the Chebyshev
+    interpolant of ``f`` on [lo, hi] at the deg + 1 Chebyshev-Gauss points (for :func:`_poly`).
+    ``f`` takes and returns Decimals; the sums run in 80-digit decimal arithmetic (node cosines
+    by their Taylor series) and are rounded to float64 at the end. For an analytic ``f`` the
+    interpolant's error is about the first dropped coefficient."""
+    n = deg + 1
+    with localcontext() as ctx:
+        ctx.prec = 80
+        pi = Decimal(_PI.numerator) / Decimal(_PI.denominator)
+        cos = []  # cos(pi m / (2 n)), m = 0 .. 4n - 1: every cos(j theta_k) below
+        for m in range(4 * n):
+            a = pi * m / (2 * n)
+            a = a - 2 * pi if m > 2 * n else a  # |a| <= pi
+            term, total, k = Decimal(1), Decimal(0), 0
+            while abs(term) > Decimal(10) ** -82:
+                total += term
+                term = -term * a * a / ((2 * k + 1) * (2 * k + 2))
+                k += 1
+            cos.append(total)
+        lo_, hi_ = Decimal(lo.numerator) / lo.denominator, Decimal(hi.numerator) / hi.denominator
+        mid, half = (lo_ + hi_) / 2, (hi_ - lo_) / 2
+        values = [f(mid + half * cos[2 * k + 1]) for k in range(n)]
+        coef = [sum(values[k] * cos[(j * (2 * k + 1)) % (4 * n)] for k in range(n)) * 2 / n
+                for j in range(n)]
+        coef[0] /= 2
+        mono = [coef[0]] + [Decimal(0)] * deg  # sum_j coef_j T_j(u) in powers of u
+        t_prev, t = [1], [0, 1]  # integer coefficients of T_0, T_1
+        for j in range(1, n):
+            for i, v in enumerate(t):
+                mono[i] += coef[j] * v
+            t_prev, t = t, [a - b for a, b in
+                            itertools.zip_longest([0, *(2 * v for v in t)], t_prev, fillvalue=0)]
+    return tuple(float(c) for c in mono)
+
+
+def _erf_decimal(x: Decimal) -> Decimal:
+    """erf(x) by its Taylor series, in the caller's decimal context (x <= 6: the largest term,
+    ~e^36, costs 16 of the 80 digits; erfc(6) ~ 2e-17 another 17)."""
+    x2, term, total, k = x * x, x, Decimal(0), 0
+    while k < 4 or abs(term) > Decimal(10) ** -78:
+        total += term / (2 * k + 1)
+        k += 1
+        term = -term * x2 / k
+    pi = Decimal(_PI.numerator) / Decimal(_PI.denominator)
+    return 2 * total / pi.sqrt()
+
+
 _LN2 = _ln2()
 _PI = _pi()
 _fact = math.factorial
@@ -148,6 +199,8 @@ _INF = math.inf
 _NAN = math.nan
 
 _INVLN2 = float(1 / _LN2)
+_TWO_OVER_SQRT_PI = 2 * Fraction(  # to ~1e-60
+    math.isqrt(10**120 * _PI.denominator // _PI.numerator), 10**60)
 _LN2_HI, _LN2_LO = _split(_LN2, 42)  # n * _LN2_HI exact for |n| < 2048
 _TWO_OVER_PI = float(2 / _PI)
 _PIO2_HI_CW, _PIO2_LO_CW = _split(_PI / 2, 33)  # n * hi exact for |n| < 2**20
@@ -171,6 +224,13 @@ _ASIN_P = _economise(
 # sin r = r + r z S(z), cos r = 1 - z/2 + z^2 C(z), z = r^2 <= (pi/4)^2 (+ rounding); degree 5
 _SIN_S = _economise([Fraction((-1) ** k, _fact(2 * k + 1)) for k in range(1, 14)], 0.0, 0.6169, 5)
 _COS_C = _economise([Fraction((-1) ** k, _fact(2 * k)) for k in range(2, 15)], 0.0, 0.6169, 5)
+# erf(x) = x P(x^2) for |x| < 1: P on z = x^2 in [0, 1], degree 12 (|dP| < 1e-19)
+_ERF_SMALL = _economise([_TWO_OVER_SQRT_PI * Fraction((-1) ** n, _fact(n) * (2 * n + 1))
+                         for n in range(30)], 0.0, 1.0, 12)
+# erfc(x) = exp(-x^2) g(x) for 1 <= x <= 6, g(x) = exp(x^2) erfc(x) (an entire function,
+# 0.43 .. 0.093 here) on [1, 6], degree 29 (|c_30| ~ 1e-18: < 1e-17 of erf after exp(-x^2))
+_ERFC_SCALED = _chebyshev_fit(lambda x: (x * x).exp() * (1 - _erf_decimal(x)), Fraction(1),
+                              Fraction(6), 29)
 
 
 # --------------------------------------------------------------------------------------------
@@ -225,6 +285,24 @@ def _log_kernel(f, k, c):
         c_[4] + z * (c_[5] + z * c_[6]))))))
     hfsq = 0.5 * f * f
     return k * _LN2_HI + (f - (hfsq - (s * (hfsq + rr) + (k * _LN2_LO + c))))
+
+
+def _poly(c, pw):
+    """c[0] + c[1] u + c[2] u^2 + ... for a tuple ``c`` of constants, by Estrin's scheme, given
+    pw = (u, u^2, u^4, ...). For jitted code: it is resolved while compiling into straight-line
+    code (a vectorised caller's loop stays vectorised) whose dependency chain is about
+    2 log2(len(c)) deep instead of Horner's len(c)."""
+    raise TypeError("_poly is resolved while compiling")
+
+
+@overload(_poly, jit_options=POINT_OPTIONS)
+def _poly_impl(c, pw):
+    n = len(c)
+    if n == 1:
+        return lambda c, pw: c[0]
+    k = (n - 1).bit_length() - 1  # split at m = 2**k: m < n <= 2 m
+    m = 1 << k
+    return lambda c, pw: _poly(c[:m], pw) + pw[k] * _poly(c[m:], pw)
 
 
 # --------------------------------------------------------------------------------------------
@@ -354,3 +432,29 @@ def cos_sin(x):
     sinv = -s0 if (q & 2) != 0 else s0
     sinv = x if x == 0.0 else sinv
     return cosv, sinv
+
+
+@point
+def erf(x):
+    """Error function. |x| < 1: x P(x^2), P the Taylor series economised to degree 12 on
+    [0, 1]; 1 <= |x| <= 6: 1 - exp(-x^2) g(|x|), g = exp(x^2) erfc (an entire function) by its
+    degree-29 Chebyshev interpolant on [1, 6] in powers of u = 0.4 |x| - 1.4 (the product is at
+    most erfc(1) = 0.157, so its few-ulp error is a fraction of an ulp of the result); |x| > 6:
+    +-1 (erfc(6) < 2.2e-17 is below half an ulp of 1). Both branches are computed and one is
+    selected. Relative error <= 2 ulp (tests/test_vecmath.py); erf(-x) = -erf(x),
+    erf(-0.0) = -0.0, NaN gives NaN."""
+    ax = abs(x)
+    z = x * x
+    c = _ERF_SMALL  # Horner here: Estrin's order loses up to 2 ulp more on this series
+    p = c[0] + z * (c[1] + z * (c[2] + z * (c[3] + z * (c[4] + z * (c[5] + z * (
+        c[6] + z * (c[7] + z * (c[8] + z * (c[9] + z * (c[10] + z * (c[11] + z * c[12])))))))))))
+    small = x * p
+    xb = 1.0 if ax < 1.0 else (6.0 if ax > 6.0 else ax)
+    u = 0.4 * xb - 1.4
+    u2 = u * u
+    u4 = u2 * u2
+    u8 = u4 * u4
+    big = 1.0 - exp(-(xb * xb)) * _poly(_ERFC_SCALED, (u, u2, u4, u8, u8 * u8))
+    big = 1.0 if ax > 6.0 else big
+    res = small if ax < 1.0 else (big if x > 0.0 else -big)
+    return x if x != x else res
