@@ -140,3 +140,18 @@ def test_thin_library_falls_back_to_an_interpolating_linear_basis():
     em = emulator.fit(dims, GRID, points, Y)
     assert em.kind == "linear"
     np.testing.assert_allclose(em.predict(points[2]), Y[2], atol=1e-12 * np.abs(Y).max())
+
+
+def test_held_out_cases_get_their_own_specimen_nuisances(ems):
+    """No effect, but pellet I's specimens were hit at 4.7 m/s and pellet II's at 4.3: the
+    velocity fitted on pellet I does not transfer (the effect parameters are what transfers), so
+    each held-out case's nuisances are refitted. Its gap is then at the level of the noise and
+    the emulator error (< 1% of the peak); at pellet I's velocity it is 6.4%."""
+    rng = np.random.default_rng(1)
+    data = [t for t in trials_from({**NOMINAL, "velocity_m_s": 4.7}, rng)
+            if t.case.key == "impact_I"]
+    data += [t for t in trials_from({**NOMINAL, "velocity_m_s": 4.3}, rng)
+             if t.case.key == "impact_II"]
+    rep = diagnose(data, ems, settings())
+    assert rep["cause"] == "none", rep["cause_reason"]
+    assert rep["shrinkage"]["before"]["held_out"]["total_rel_rms"] < 0.01

@@ -14,14 +14,17 @@
   ``residual_fraction`` of the calibration gap (or less than ``gap_threshold``) and shrinks the
   held-out gap; else ``unexplained`` (the best candidate is still reported, as partial);
 * ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
-  on the calibration and the held-out trials (other cases, never used in fitting: only their
-  timing offsets are refitted).
+  on the calibration and the held-out trials (other cases, never used in fitting the effect:
+  the effect parameters are the calibration fit's; each held-out case's nuisances -- impact
+  velocity, friction, cross-section, properties of its specimens -- and timing offsets are
+  refitted, for the baseline and the candidate alike).
 
 The truth of a virtual experiment is never an input: only the trial files are.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import logging
 import math
@@ -33,8 +36,7 @@ import numpy as np
 import xarray as xr
 
 from cordsim.gap import emulator, space, stats
-from cordsim.gap.fit import (FitResult, Predictor, fit_model, model_for, refit_offsets,
-                             residuals)
+from cordsim.gap.fit import FitResult, Predictor, fit_model, model_for, refit_specimens
 from cordsim.gap.library import Case, load_runs
 from cordsim.gap.trials import Trial
 from cordsim.gap.where import case_metrics, gap_split, model_at
@@ -154,9 +156,11 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     def evaluate(name: str) -> dict[str, Any]:
         out = {"calibration": gap_split(cal, fits[name].residuals, settings.split_compression)}
         if held:
-            taus, res = refit_offsets(preds[name], held, fits[name].values, settings.tau_max)
+            values, taus, res = refit_specimens(preds[name], held, fits[name].values,
+                                                settings.tau_max, settings.n_starts,
+                                                settings.seed)
             out["held_out"] = gap_split(held, res, settings.split_compression)
-            out["_held_taus"] = taus
+            out["_held"] = (values, taus, res)
         return out
 
     base = evaluate(space.BASELINE)
@@ -198,8 +202,8 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                                      f"{gap_before:.4f} -> {best['calibration_rel_rms']:.4f}")
     shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
               "after": {k: v for k, v in after.items() if not k.startswith("_")}}
-    base_fit = _with_held(fits[space.BASELINE], preds[space.BASELINE], held, base)
-    chosen_fit = _with_held(fits[chosen], preds[chosen], held, after)
+    base_fit = _with_held(fits[space.BASELINE], base)
+    chosen_fit = _with_held(fits[chosen], after)
     label = "virtual" if any(t.source == "virtual" for t in trials) else "digitised"
     return {
         "data_source": label,
@@ -231,15 +235,14 @@ def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
     return out
 
 
-def _with_held(fit: FitResult, pred: Predictor, held: Sequence[Trial],
-               ev: Mapping[str, Any]) -> FitResult:
-    """The fit with the held-out trials' offsets and residuals added (for metrics, figures)."""
-    if not held:
+def _with_held(fit: FitResult, ev: Mapping[str, Any]) -> FitResult:
+    """The fit with the held-out cases' refitted values, offsets and residuals added (for
+    metrics, figures)."""
+    if "_held" not in ev:
         return fit
-    taus = {**fit.taus, **ev["_held_taus"]}
-    res = {**fit.residuals, **residuals(pred, held, fit.values, taus)}
-    return FitResult(fit.model, fit.values, fit.unit, taus, res, fit.loglik, fit.k, fit.n_eff,
-                     fit.bic, fit.sigma, fit.identifiability, fit.cost)
+    values, taus, res = ev["_held"]
+    return dataclasses.replace(fit, taus={**fit.taus, **taus}, residuals={**fit.residuals, **res},
+                               case_values={**fit.case_values, **values})
 
 
 def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitResult]]

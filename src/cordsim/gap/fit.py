@@ -91,6 +91,11 @@ class FitResult:
     sigma: dict[str, float]
     identifiability: stats.Identifiability | None = None
     cost: float = np.nan
+    #: per case, values that replace ``values`` there (held-out cases' refitted nuisances)
+    case_values: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    def values_for(self, case: str) -> dict[str, float]:
+        return self.case_values.get(case, self.values)
 
 
 def shift_curve(trial: Trial, x: np.ndarray, y: np.ndarray, tau: float) -> np.ndarray:
@@ -201,19 +206,20 @@ def fit_model(pred: Predictor, trials: Sequence[Trial], tau_max: float, n_starts
                      n_eff, bic, sigma, ident, float(best.cost))
 
 
-def refit_offsets(pred: Predictor, trials: Sequence[Trial], values: Mapping[str, float],
-                  tau_max: float) -> tuple[dict[str, float], dict[str, np.ndarray]]:
-    """Held-out trials at fixed model parameters: only each impact trial's timing offset is
-    fitted (it is a property of the trial's zero-time, not of the model)."""
-    taus = {}
-    for tr in trials:
-        if tr.case.channel != "impact":
-            continue
-        x, y = pred.curve(tr.case.key, values)
-        m = _mask(tr, x)
-
-        def fun(s, tr=tr, x=x, y=y, m=m):
-            return (tr.y - shift_curve(tr, x, y, tau_max * s[0]))[m]
-
-        taus[tr.name] = float(tau_max * least_squares(fun, [0.0], bounds=([-1.0], [1.0])).x[0])
-    return taus, residuals(pred, trials, values, taus)
+def refit_specimens(pred: Predictor, trials: Sequence[Trial], values: Mapping[str, float],
+                    tau_max: float, n_starts: int = 4, seed: int = 0
+                    ) -> tuple[dict[str, dict[str, float]], dict[str, float],
+                               dict[str, np.ndarray]]:
+    """Held-out trials at the calibration fit's effect parameters: per case, the nuisances
+    (impact velocity, friction, cross-section scale: properties of the specimens and the rig,
+    not of the mechanism, and different in every experiment) and each impact trial's timing
+    offset are fitted again. Returns (values per case, offsets, residuals)."""
+    fix = {k: v for k, v in values.items() if "." in k}  # effect parameters: transferred
+    per_case, taus, res = {}, {}, {}
+    for case in sorted({t.case.key for t in trials}):
+        f = fit_model(pred, [t for t in trials if t.case.key == case], tau_max, n_starts, seed,
+                      fix=fix)
+        per_case[case] = f.values
+        taus.update(f.taus)
+        res.update(f.residuals)
+    return per_case, taus, res

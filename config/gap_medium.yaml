@@ -1,0 +1,49 @@
+# The gap stage (issue 7) at workstation scale: an overlay on config/config.yaml that runs on the
+# 2-core machine in about 50 minutes with -j2 (docs/gap.md, "The mid-size blind suite"):
+#   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
+# Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
+# friction and cross-section fixed at their nominal values (the library varies the impact
+# velocity only), 8 library runs per candidate and case on a 1.8 mm mesh, one virtual specimen
+# per case on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord subcycled
+# (impact.subcycle 3; within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16
+# blind cases, the candidates and the decision thresholds are the full configuration's.
+meshes:
+  builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes
+    - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: indentation, element_size_mm: 0.6, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: indentation, element_size_mm: 0.45, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
+    - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.4, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.2, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.0, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.2, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.27, symmetry: quarter}
+    - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
+    - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.8, pia_thickness_mm: 0.13, symmetry: quarter}
+    - {case: impact, element_size_mm: 1.5, pia_thickness_mm: 0.13, symmetry: quarter}
+
+impact:                      # library and virtual runs alike
+  subcycle: 3
+  end_time_ms: 13.0          # the pellet is back at its contact point by ~6-7 ms in every run
+                             # (the phase analysis ends there); the full stage keeps 25 ms
+
+gap:
+  cases:
+    impact_pellets: [I, II]  # I calibrates, II is held out
+    indentation_rates_per_s: []
+  library:
+    impact_mesh: impact_h1.8_t0.13_quarter   # 1,248 elements
+    n_runs: 8                # >= d + 2 for a 3-parameter effect + velocity
+    n_baseline: 4
+    n_validation: 1
+    impact_window_ms: 12.0
+  nuisance:
+    friction: [0.1, 0.1]     # the paper's value, not varied (cost: one more library dimension)
+    cord_scale: [1.0, 1.0]
+  diagnosis:
+    calibration: [impact_I]
+  virtual:
+    impact_mesh: impact_h1.5_t0.13_quarter   # 1,880 elements: not the library's mesh
+    n_trials: 1
