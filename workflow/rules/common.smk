@@ -17,7 +17,11 @@ _SCENARIO = (*_SOLVER, "scenarios/common.py")
 MATERIAL_HASH = source_hash(*_SOLVER, "fitting.py")
 IMPACT_HASH = source_hash(*_SCENARIO, "scenarios/impact.py", "scenarios/metrics.py", "analysis")
 INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
-GAP_HASH = source_hash(*_SOLVER, "scenarios", "analysis", "gap")
+# the gap library's and the virtual experiments' sources, not the diagnosis modules (fit, stats,
+# where, report ...): like every analysis rule the diagnoses follow their scripts, so an edit of
+# those modules is rerun with --forcerun gap_diagnose_blind, and no simulation reruns for it
+GAP_HASH = source_hash(*_SOLVER, "scenarios", "analysis", "gap/effects.py", "gap/space.py",
+                       "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
 PACKAGE_HASH = source_hash()
 
 # Numba's on-disk cache: importing cordsim points it at .numba_cache/<package source hash>.

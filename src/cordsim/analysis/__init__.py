@@ -19,6 +19,7 @@ from cordsim.analysis.phases import (
     average_trials,
     duration_difference,
     split_phases,
+    until_return,
 )
 from cordsim.analysis.richardson import GciResult, gci, grid_size, observed_order
 from cordsim.analysis.volume_fraction import (
@@ -33,4 +34,5 @@ __all__ = [
     "PhaseSplit", "TrialAverage", "VolumeDistribution", "average_trials", "common_time_base",
     "cora", "cumulative_distribution", "duration_difference", "fraction_at_or_above", "gci",
     "grid_size", "impact_zone_mask", "iso18571", "observed_order", "split_phases",
+    "until_return",
 ]

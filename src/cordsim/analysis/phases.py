@@ -197,3 +197,11 @@ def duration_difference(
         diff = simulated[p] - experimental[p]
         out[p] = {"difference_s": diff, "relative": diff / experimental[p]}
     return out
+
+
+def until_return(t: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The trajectory up to the first sample at or below zero after its peak (inclusive)."""
+    peak = int(np.argmax(d))
+    back = np.flatnonzero(d[peak:] <= 0.0)
+    k = peak + int(back[0]) + 1 if back.size else d.size
+    return t[:k], d[:k]

@@ -21,10 +21,9 @@ from typing import Any
 import numpy as np
 from scipy.stats import qmc
 
-from cordsim.analysis import split_phases
+from cordsim.analysis import split_phases, until_return
 from cordsim.gap.emulator import Emulator
 from cordsim.gap.space import BASELINE
-from cordsim.gap.where import until_return
 from cordsim.paper import reported_value
 
 

@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from cordsim.analysis import until_return
 from cordsim.gap import space
 from cordsim.gap.library import Case, run_case
 from cordsim.gap.trials import write_impact_trial, write_indentation_curve
-from cordsim.gap.where import until_return
 from cordsim.io import write_json
 from cordsim.mesh import Mesh
 

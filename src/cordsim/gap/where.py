@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from cordsim.analysis import cora, iso18571, split_phases
+from cordsim.analysis import cora, iso18571, split_phases, until_return
 from cordsim.gap.fit import FitResult, Predictor, shift_curve
 from cordsim.gap.trials import Trial, by_case, phase_masks
 
@@ -29,14 +29,6 @@ def model_at(pred: Predictor, fit: FitResult, trial: Trial) -> np.ndarray:
     if trial.case.channel == "impact":
         return shift_curve(trial, x, y, fit.taus.get(trial.name, 0.0))
     return np.interp(trial.x, x, y)
-
-
-def until_return(t: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The trajectory up to the first sample at or below zero after its peak (inclusive)."""
-    peak = int(np.argmax(d))
-    back = np.flatnonzero(d[peak:] <= 0.0)
-    k = peak + int(back[0]) + 1 if back.size else d.size
-    return t[:k], d[:k]
 
 
 def _durations(t: np.ndarray, d: np.ndarray) -> dict[str, float] | None:
