@@ -439,8 +439,8 @@ def erf(x):
     """Error function. |x| < 1: x P(x^2), P the Taylor series economised to degree 12 on
     [0, 1]; 1 <= |x| <= 6: 1 - exp(-x^2) g(|x|), g = exp(x^2) erfc (an entire function) by its
     degree-29 Chebyshev interpolant on [1, 6] in powers of u = 0.4 |x| - 1.4 (the product is at
-    most erfc(1) = 0.157, so its few-ulp error is a fraction of an ulp of the result); |x| > 6:
-    +-1 (erfc(6) < 2.2e-17 is below half an ulp of 1). Both branches are computed and one is
+    most erfc(1) = 0.157, so its few-ulp error is a fraction of an ulp of the result); |x| > 6
+    is clamped to 6, which gives +-1 exactly (erfc(6) < 2.2e-17 rounds away). Both branches are computed and one is
     selected. Relative error <= 2 ulp (tests/test_vecmath.py); erf(-x) = -erf(x),
     erf(-0.0) = -0.0, NaN gives NaN."""
     ax = abs(x)
@@ -455,6 +455,5 @@ def erf(x):
     u4 = u2 * u2
     u8 = u4 * u4
     big = 1.0 - exp(-(xb * xb)) * _poly(_ERFC_SCALED, (u, u2, u4, u8, u8 * u8))
-    big = 1.0 if ax > 6.0 else big
     res = small if ax < 1.0 else (big if x > 0.0 else -big)
     return x if x != x else res
