@@ -289,7 +289,7 @@ def test_variant_block_loop_vectorises(spec):
     mat = build(spec)
     dispatch.register(mat.params, mat.kernel)
     n = 8
-    args = (mat.params, mat.new_state(n), 0, n, np.repeat(np.eye(3)[:, :, None], n, axis=2),
+    args = (mat.params, mat.new_state(n), 0, n, np.repeat(np.eye(3)[:, :, None], n, axis=2), 0,
             DT, np.empty((dispatch.N_OUT, n)))
     loop = dispatch._block_loop_uncached  # compiled here, so its IR is at hand
     loop(*args)

@@ -100,6 +100,46 @@ def test_bitwise_identical_for_1_and_2_threads(elastic, formulation):
         assert np.array_equal(a, b)
 
 
+def test_material_state_follows_its_element_through_the_blocks(cord):
+    """The QLV state of each point stays with its element however the part's element list is
+    ordered and sliced (the block layout of cordsim.solver.full_block.point_index): 150 elements
+    (two whole blocks of 64 and a partial one) run 20 cycles in mesh order, in reverse order and
+    cut into slices that start inside blocks; forces, steps, work and every point's history
+    agree bit for bit, element by element (each element's arithmetic is its own)."""
+    from cordsim.solver.elements import point_rows
+
+    def run(reverse, cuts):
+        mesh = box_mesh((5e-3, 3e-3, 1e-2), (5, 3, 10))
+        eng = Engine(mesh, {"box": PartSpec(cord, "full")},
+                     bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2)),
+                          NodalBC(mesh.node_sets["zmax"], (0, 2), "velocity",
+                                  lambda t: -0.5)])
+        part = eng.parts[0]
+        if reverse:
+            part.elems = part.elems[::-1].copy()  # the state is still zero: nothing to move
+
+        def by_slices(fast, dt_mat, dt_prev):  # the engine's element pass, cut at ``cuts``
+            if fast:
+                for a, b in zip(cuts[:-1], cuts[1:]):
+                    eng._part_slice(part, a, b, dt_mat, dt_prev)
+
+        eng._run_elements = by_slices
+        for _ in range(20):
+            eng.cycle()
+        history = part.state[0]
+        points = point_rows("full", np.arange(part.elems.size))
+        by_element = np.empty((part.elems.size, *history.shape[:-1], 8))
+        by_element[part.elems] = np.moveaxis(history[..., points], -2, 0)
+        return [eng.out.force, eng.out.dt, eng.out.work, by_element]
+
+    plain = run(False, [0, 150])
+    assert np.abs(plain[3]).max() > 0.0  # the histories really moved
+    for reverse, cuts in ((True, [0, 150]), (False, [0, 37, 64, 101, 150]),
+                          (True, [0, 5, 130, 150])):
+        for a, b in zip(plain, run(reverse, cuts)):
+            assert np.array_equal(a, b)
+
+
 class _PressureParams(NamedTuple):
     p0: float
 

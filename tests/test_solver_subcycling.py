@@ -17,6 +17,7 @@ from cordsim.scenarios.impact import ImpactSettings
 from cordsim.solver.boxmesh import box_mesh
 from cordsim.solver.dynamics import run_dynamic
 from cordsim.solver.engine import Engine
+from cordsim.solver.full_block import S
 from cordsim.solver.model import NodalBC, PartSpec, RunSettings, symmetry
 
 CORE = {"model": "ogden", "mu_Pa": 1000.0, "alpha": 4.0, "nu": 0.45, "density_kg_m3": 1000.0}
@@ -74,10 +75,16 @@ def test_partition_and_state_order(cord):
     assert np.array_equal(np.sort(eng.fast_elems), np.flatnonzero(zc > LEVELS[3]))
     assert core.n_fast == 4 and eng.parts[1].n_fast == 4
     assert np.array_equal(np.sort(core.elems), original)
-    # point 8 i + g of the reordered part holds what point 8 j + g held, j = elems[i]'s old slot
+    # the state of Gauss point g of the element at position i is at 8 S (i // S) + S g + i % S
+    # (blocks of S elements, Gauss-point major); after the reordering it holds what the point
+    # of the same g held at the element's old position j
+    def point(i, g):
+        return 8 * S * (i // S) + S * g + i % S
+
     moved_from = np.searchsorted(original, core.elems)
-    expect = (8 * moved_from[:, None] + np.arange(8)[None, :]).ravel()
-    assert np.array_equal(history[1, 3], expect)
+    slots = np.arange(core.elems.size)
+    for g in range(8):
+        assert np.array_equal(history[1, 3, point(slots, g)], point(moved_from, g))
 
 
 def test_moving_bc_nodes_are_small():

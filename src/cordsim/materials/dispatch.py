@@ -78,39 +78,42 @@ def _point_update(p, state, q, F, dt):
 
 
 @block
-def _block_loop(p, state, first, n, Fs, dt, out):
+def _block_loop(p, state, first, n, Fs, col, dt, out):
     """Points ``first .. first + n - 1`` of ``state``; point j of the block has the deformation
-    gradient ``Fs[:, :, j]`` and writes column j of ``out`` (rows :data:`N_OUT`). The point index
-    is unsigned so that its address arithmetic is affine (no negative-index wrap-around), which
-    LLVM's vectoriser needs to bound the accesses."""
-    base = np.uint64(first)
+    gradient ``Fs[:, :, col + j]`` and writes column ``col + j`` of ``out`` (rows
+    :data:`N_OUT`). Point and column indices are unsigned so that their address arithmetic is
+    affine (no negative-index wrap-around), which LLVM's vectoriser needs to bound the
+    accesses."""
+    base, c0 = np.uint64(first), np.uint64(col)
     for j in range(n):
-        F = ((Fs[0, 0, j], Fs[0, 1, j], Fs[0, 2, j]),
-             (Fs[1, 0, j], Fs[1, 1, j], Fs[1, 2, j]),
-             (Fs[2, 0, j], Fs[2, 1, j], Fs[2, 2, j]))
-        sigma, c, w = point_update(p, state, base + np.uint64(j), F, dt)
-        out[0, j], out[1, j], out[2, j] = sigma[0], sigma[1], sigma[2]
-        out[3, j], out[4, j], out[5, j] = sigma[3], sigma[4], sigma[5]
-        out[6, j] = c
-        out[7, j] = w
+        c = c0 + np.uint64(j)
+        F = ((Fs[0, 0, c], Fs[0, 1, c], Fs[0, 2, c]),
+             (Fs[1, 0, c], Fs[1, 1, c], Fs[1, 2, c]),
+             (Fs[2, 0, c], Fs[2, 1, c], Fs[2, 2, c]))
+        sigma, sound, w = point_update(p, state, base + np.uint64(j), F, dt)
+        out[0, c], out[1, c], out[2, c] = sigma[0], sigma[1], sigma[2]
+        out[3, c], out[4, c], out[5, c] = sigma[3], sigma[4], sigma[5]
+        out[6, c] = sound
+        out[7, c] = w
 
 
 _block_loop_uncached = njit(_nrt=False, error_model="numpy")(_block_loop.py_func)
 
 
-def update_block(p, state, first, n, Fs, dt, out):
+def update_block(p, state, first, n, Fs, col, dt, out):
     """The law registered for the type of ``p`` at ``n`` consecutive points from ``first``:
-    ``Fs`` (3, 3, >= n) deformation gradients, ``out`` (:data:`N_OUT`, >= n) results; for jitted
-    code only (the cached or the uncached loop, by :func:`cacheable`)."""
+    deformation gradients ``Fs[:, :, col : col + n]``, results into the same columns of ``out``
+    (rows :data:`N_OUT`); for jitted code only (the cached or the uncached loop, by
+    :func:`cacheable`)."""
     raise TypeError("update_block is resolved while compiling")
 
 
 @overload(update_block)
-def _update_block(p, state, first, n, Fs, dt, out):
+def _update_block(p, state, first, n, Fs, col, dt, out):
     if p not in _KERNELS:
         raise numba.errors.TypingError(f"no kernel registered for parameters of type {p}")
     loop = _block_loop if _CACHEABLE[p] else _block_loop_uncached
 
-    def impl(p, state, first, n, Fs, dt, out):
-        loop(p, state, first, n, Fs, dt, out)
+    def impl(p, state, first, n, Fs, col, dt, out):
+        loop(p, state, first, n, Fs, col, dt, out)
     return impl

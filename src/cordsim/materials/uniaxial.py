@@ -91,7 +91,7 @@ def _lateral_stress(p, state, Fs, lateral, dt, out):
     _copy_row(state, 0, 1)
     Fs[1, 1, 0] = lateral
     Fs[2, 2, 0] = lateral
-    update_block(p, state, 1, 1, Fs, dt, out)
+    update_block(p, state, 1, 1, Fs, 0, dt, out)
     return out[1, 0]
 
 

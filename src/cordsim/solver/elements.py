@@ -62,6 +62,19 @@ def new_element_arrays(ne: int) -> ElementArrays:
                          np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(ne, np.int8))
 
 
+def state_points(formulation: str, n_elements: int) -> int:
+    """Material-state points a part of ``n_elements`` needs (``full``: whole blocks of 8-point
+    elements, :func:`cordsim.solver.full_block.state_points`; ``reduced``: one per element)."""
+    return fb.state_points(n_elements) if formulation == "full" else n_elements
+
+
+def point_rows(formulation: str, slots: np.ndarray) -> np.ndarray:
+    """Material-state points (n, points per element) of the elements at positions ``slots`` of
+    a part's element list: the order the kernels keep the state in."""
+    slots = np.asarray(slots, dtype=np.int64)
+    return fb.point_index(slots) if formulation == "full" else slots[:, None]
+
+
 @njit(inline="always", cache=True)
 def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain, dt_e):
     """Common tail of both kernels for element ``ge`` (lane ``k`` of the block arrays ``fn`` and
@@ -93,7 +106,7 @@ def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain,
 def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
                dt_mat, dt_prev, gauss_xi, out):
     """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
-    (state point of element i, Gauss point g: i * 8 + g).
+    (state point of the element at position i, Gauss point g: :func:`full_block.point_index`).
 
     Blocks of :data:`cordsim.solver.full_block.S` elements, each stage vectorised across the
     block (:mod:`cordsim.solver.full_block`): gather and modal transform, kinematics at the 8
@@ -112,17 +125,26 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
     modal = np.empty(fb.NODAL_ROWS * nb_max)
     w = np.empty(fb.N_ROWS * nb_max)
     fn = np.empty(24 * nb_max)
-    Fs = np.empty((3, 3, 8 * nb_max))
+    F_flat = np.empty(9 * 8 * nb_max)  # f_bar writes it flat, the law reads it as (3, 3, points)
+    Fs = F_flat.reshape((3, 3, 8 * nb_max))
     res = np.empty((N_OUT, 8 * nb_max))
-    for i0 in range(first, last, nb_max):
-        nb = min(nb_max, last - i0)
+    i0 = first
+    while i0 < last:  # blocks of the part's aligned runs of S slots (fb.point_index)
+        lane0 = i0 % nb_max
+        nb = min(nb_max - lane0, last - i0)
         fb.gather(hexes, elems, i0, nb, X, x, v, out.force, mass_scale, dt_prev, nodal, w)
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
             fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
         fb.element_sums(nb, w)
-        fb.f_bar(w, nb, Fs)
-        update_block(params, state, 8 * i0, 8 * nb, Fs, dt_mat, res)
+        fb.f_bar(w, nb, F_flat)
+        point0 = 8 * (i0 - lane0)
+        if nb == nb_max:  # a whole block: its 8 S points are one run of the state
+            update_block(params, state, point0, 8 * nb_max, Fs, 0, dt_mat, res)
+        else:
+            for g in range(8):
+                update_block(params, state, point0 + g * nb_max + lane0, nb, Fs, g * nb_max,
+                             dt_mat, res)
         fb.element_response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w)
         fb.nodal_forces(res, nb, w, fn)
         for k in range(nb):
@@ -133,6 +155,7 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
             _store(out, ge, fn, k, nodal, dt_prev, w[fb.ix(fb.EL_OLD_DOT, k)],
                    w[fb.ix(fb.EL_C, k)], w[fb.ix(fb.EL_STORED, k)], 0.0, w[fb.ix(fb.EL_RATE, k)],
                    w[fb.ix(fb.EL_STRAIN, k)], w[fb.ix(fb.EL_DT, k)])
+        i0 += nb
 
 
 @njit(nogil=True, cache=True)
@@ -160,7 +183,7 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
         fb.gather(hexes, elems, i0, nb, X, x, v, out.force, mass_scale, dt_prev, nodal, w)
         rb.gather_reference(elems, i0, nb, B, V0, gamma, hg_stiffness, w)
         rb.kinematics(nodal, nb, w, Fs)
-        update_block(params, state, i0, nb, Fs, dt_mat, res)
+        update_block(params, state, i0, nb, Fs, 0, dt_mat, res)
         rb.hourglass(nodal, nb, w)
         rb.response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w, Fs)
         rb.nodal_forces(nb, w, fn)

@@ -49,9 +49,10 @@ from cordsim.materials.dispatch import cacheable, register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
 from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
-                                     full_cycle_uncached, new_element_arrays, reduced_cycle,
-                                     reduced_cycle_uncached)
+                                     full_cycle_uncached, new_element_arrays, point_rows,
+                                     reduced_cycle, reduced_cycle_uncached, state_points)
 from cordsim.solver.errors import SimulationError
+from cordsim.solver.full_block import S as BLOCK
 from cordsim.solver.leapfrog import finish_nodes, kick_velocities, n_chunks
 from cordsim.solver.model import MeshLike, NodalBC, PartSpec, check_engine_controls
 
@@ -141,7 +142,7 @@ class Engine:
             spec = parts[name]
             register(spec.material.params, spec.material.kernel)  # element kernels dispatch on it
             elems = np.flatnonzero(self.part_of == p_idx).astype(np.int64)
-            n_points = elems.size * (8 if spec.formulation == "full" else 1)
+            n_points = state_points(spec.formulation, elems.size)
             ctl = ElementControls(float(spec.material.density), bulk_q1, bulk_q2)
             self.parts.append(PartData(name, spec, elems, spec.material.new_state(n_points), ctl,
                                        elems.size))
@@ -259,6 +260,8 @@ class Engine:
             if self._pool is None or self._pool._max_workers != threads:
                 self._pool = ThreadPoolExecutor(threads)
             bounds = np.linspace(lo, hi, threads + 1).astype(int)
+            # at block boundaries, so that no thread starts or ends inside a block of S slots
+            bounds[1:-1] = np.clip(np.round(bounds[1:-1] / BLOCK) * BLOCK, lo, hi)
             jobs = [self._pool.submit(self._part_slice, p, int(a), int(b), dt_mat, dt_prev)
                     for a, b in zip(bounds[:-1], bounds[1:])]
             for job in jobs:
@@ -289,13 +292,14 @@ class Engine:
         has_small = small[self.hexes].any(axis=1)
         for p in self.parts:
             order = np.argsort(~has_small[p.elems], kind="stable")
-            per = 8 if p.spec.formulation == "full" else 1
-            points = (per * order[:, None] + np.arange(per)[None, :]).ravel()
+            new = point_rows(p.spec.formulation, np.arange(order.size)).ravel()
+            old = point_rows(p.spec.formulation, order).ravel()
+            n_points = state_points(p.spec.formulation, order.size)
             for arr in p.state:
-                if arr.shape[-1] != points.size:
+                if arr.shape[-1] != n_points:
                     raise ValueError(f"part {p.name!r}: a material state array of shape "
                                      f"{arr.shape} is not indexed by point last")
-                arr[...] = arr[..., points]
+                arr[..., new] = arr[..., old]  # the right side is a copy (fancy indexing)
             p.elems = p.elems[order]
             p.n_fast = int(np.count_nonzero(has_small[p.elems]))
         self.small_node = small

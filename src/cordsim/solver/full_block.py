@@ -42,10 +42,9 @@ from cordsim.solver.hex8 import FACES, GAUSS_XI, MODES
 S = 64
 
 #: rows of Gauss point g (from N_PT g): (dx/dxi)^-1 (9, row-major), J = det F, the reference
-#: weight det(dX/dxi), F (9, row-major), L det(dx/dxi) (9, row-major), det(dx/dxi), the F-bar
-#: factor (J_mean / J)^(1/3)
-PT_JXINV, PT_J, PT_W, PT_F, PT_LDV, PT_DV, PT_BAR = 0, 9, 10, 11, 20, 29, 30
-N_PT = 31
+#: weight det(dX/dxi), F (9, row-major), L det(dx/dxi) (9, row-major), det(dx/dxi)
+PT_JXINV, PT_J, PT_W, PT_F, PT_LDV, PT_DV = 0, 9, 10, 11, 20, 29
+N_PT = 30
 
 #: element rows: element-mean velocity gradient (9), deformation gradient (9), current and
 #: reference volume, inverted flag, the f^n . dx work term, modal force sums Q[m, d] (m = 1..7,
@@ -60,6 +59,23 @@ EL_C, EL_STORED, EL_QV, EL_DT, EL_RATE, EL_STRAIN, EL_MASS_SCALE = (
 N_ROWS = _E + 50
 #: rows of ``nodal`` and ``modal``: 3 fields x 8 nodes (modes) x 3 components
 NODAL_ROWS = 72
+
+
+def state_points(n_elements: int) -> int:
+    """Material-state points of a part of ``n_elements`` ``full`` elements: 8 per element,
+    in whole blocks of :data:`S` elements (:func:`point_index`)."""
+    return 8 * S * -(-n_elements // S)
+
+
+def point_index(slots: np.ndarray) -> np.ndarray:
+    """Material-state points (n, 8) of the elements at positions ``slots`` of a part's element
+    list, Gauss point g in column g: 8 S (i // S) + g S + i % S. Within a block of S slots the
+    points are Gauss-point major, the order in which :func:`f_bar` writes them and
+    :func:`element_response` and :func:`nodal_forces` read the law's results: contiguous
+    vector accesses, where the element-major order 8 i + g made them stride-8 scatters and
+    gathers (docs/performance.md, item 13)."""
+    slots = np.asarray(slots, dtype=np.int64)
+    return ((8 * S) * (slots // S) + slots % S)[:, None] + S * np.arange(8)[None, :]
 
 
 @point
@@ -225,25 +241,21 @@ def element_sums(nb, w):
 
 @block
 def f_bar(w, nb, Fs):
-    """F_bar = (J_mean / J)^(1/3) F of point g of element k into ``Fs[:, :, 8 k + g]``
-    (J_mean = V / V0; an inverted element gets F = I, so the law stays finite). The factors
-    first, vectorised; then the copy, whose stores to the point-major ``Fs`` would be scattered
-    in a loop over lanes (slower vectorised than scalar)."""
+    """F_bar = (J_mean / J)^(1/3) F of point g of lane k into column g S + k of ``Fs``, flat:
+    entry n of the row-major F at ``n 8 S + g S + k`` (J_mean = V / V0; an inverted element gets
+    F = I, so the law stays finite). The block's points are Gauss-point major, as the material
+    state is (:func:`point_index`), so these stores are contiguous vector stores."""
     for g in range(8):
         row = ix(N_PT * g, 0)
+        col = np.uint64(g * S)
         for k in range(nb):
             uk = np.uint64(k)
             ratio = w[ix(EL_V, k)] / w[ix(EL_V0, k)] / w[row + np.uint64(PT_J * S) + uk]
-            w[row + np.uint64(PT_BAR * S) + uk] = vecmath.exp(vecmath.log(ratio) / 3.0)
-    for k in range(nb):
-        bad = w[ix(EL_BAD, k)] != 0.0
-        for g in range(8):
-            row = N_PT * g
-            s = w[ix(row + PT_BAR, k)]
-            j = np.uint64(8) * np.uint64(k) + np.uint64(g)
+            s = vecmath.exp(vecmath.log(ratio) / 3.0)
+            bad = w[ix(EL_BAD, k)] != 0.0
             for n in range(9):
-                Fs[n // 3, n % 3, j] = (1.0 if n % 4 == 0 else 0.0) if bad else (
-                    s * w[ix(row + PT_F + n, k)])
+                f = s * w[row + np.uint64((PT_F + n) * S) + uk]
+                Fs[np.uint64(n * 8 * S) + col + uk] = (1.0 if n % 4 == 0 else 0.0) if bad else f
 
 
 @point
@@ -303,7 +315,7 @@ def element_response(res, nodal, nb, density, q1, q2, w):
         cmax = 0.0
         stored = 0.0
         for g in range(8):
-            j = np.uint64(8 * k + g)  # unsigned: affine address (no negative-index wrap-around)
+            j = np.uint64(g * S) + np.uint64(k)  # unsigned: affine (no negative-index wrap-around)
             cmax = max(cmax, res[6, j])
             stored += res[7, j] * w[ix(N_PT * g + PT_W, k)]
         V, V0 = w[ix(EL_V, k)], w[ix(EL_V0, k)]
@@ -351,7 +363,7 @@ def _add_point(res, w, g, k, Q):
     row = N_PT * g
     dv = w[ix(row + PT_J, k)] * w[ix(row + PT_W, k)]
     qv = w[ix(EL_QV, k)]
-    j = np.uint64(8) * np.uint64(k) + np.uint64(g)
+    j = np.uint64(g * S) + np.uint64(k)
     s0, s1, s2 = res[0, j] - qv, res[1, j] - qv, res[2, j] - qv
     s3, s4, s5 = res[3, j], res[4, j], res[5, j]
     a0, a1, a2 = _stress_row(w, row, 0, k, dv, s0, s1, s2, s3, s4, s5)
