@@ -239,10 +239,12 @@ _ERFC_SCALED = _chebyshev_fit(lambda x: (x * x).exp() * (1 - _erf_decimal(x)), F
 
 @point
 def _expm1_tail(r):
-    """w = expm1(r) - r = r (r Q(r)) for |r| <= 0.35 (degree-12 polynomial in all)."""
-    c = _EXPM1_Q
-    q = c[0] + r * (c[1] + r * (c[2] + r * (c[3] + r * (c[4] + r * (
-        c[5] + r * (c[6] + r * (c[7] + r * (c[8] + r * (c[9] + r * c[10])))))))))
+    """w = expm1(r) - r = r (r Q(r)) for |r| <= 0.35 (degree-12 polynomial in all). Q, the
+    log kernel's R and acos's P are evaluated by Estrin's scheme (:func:`_poly`): the laws'
+    vector loops are bound by their dependency chains, which Horner's form makes longest."""
+    r2 = r * r
+    r4 = r2 * r2
+    q = _poly(_EXPM1_Q, (r, r2, r4, r4 * r4))
     return r * (r * q)
 
 
@@ -280,9 +282,8 @@ def _log_kernel(f, k, c):
     exact, so the error is well under 1 ulp also where log(1+f) ~ f."""
     s = f / (2.0 + f)
     z = s * s
-    c_ = _LOG_R
-    rr = z * (c_[0] + z * (c_[1] + z * (c_[2] + z * (c_[3] + z * (
-        c_[4] + z * (c_[5] + z * c_[6]))))))
+    z2 = z * z
+    rr = z * _poly(_LOG_R, (z, z2, z2 * z2))
     hfsq = 0.5 * f * f
     return k * _LN2_HI + (f - (hfsq - (s * (hfsq + rr) + (k * _LN2_LO + c))))
 
@@ -394,9 +395,9 @@ def acos(x):
     small = ax <= 0.5
     z = x * x if small else 0.5 - 0.5 * ax
     s = x if small else math.sqrt(z)
-    c = _ASIN_P
-    p = c[0] + z * (c[1] + z * (c[2] + z * (c[3] + z * (c[4] + z * (c[5] + z * (
-        c[6] + z * (c[7] + z * (c[8] + z * (c[9] + z * (c[10] + z * (c[11] + z * c[12])))))))))))
+    z2 = z * z
+    z4 = z2 * z2
+    p = _poly(_ASIN_P, (z, z2, z4, z4 * z4))
     a = s + s * (z * p)
     pos = x > 0.0
     base_hi = _PIO2_HI if small else (0.0 if pos else _PI_HI)
