@@ -143,9 +143,10 @@ def score(res: Mapping[str, np.ndarray], trials: Sequence[Trial], k: int
 
 def fit_model(pred: Predictor, trials: Sequence[Trial], tau_max: float, n_starts: int = 4,
               seed: int = 0, fix: Mapping[str, float] | None = None,
-              max_rel_se: float = 0.25) -> FitResult:
+              max_rel_se: float = 0.25, identify: bool = True) -> FitResult:
     """Fit ``pred``'s parameters (all of its dimensions, less those in ``fix``, which are held at
-    the given values) and one timing offset per impact trial to ``trials``."""
+    the given values) and one timing offset per impact trial to ``trials``; with ``identify``,
+    also their identifiability (Fisher information at the optimum)."""
     fix = dict(fix or {})
     free = [d for d in pred.dims if d.key not in fix]
     impact = [t for t in trials if t.case.channel == "impact"]
@@ -200,7 +201,7 @@ def fit_model(pred: Predictor, trials: Sequence[Trial], tau_max: float, n_starts
     names = [d.key for d in free] + [f"tau[{t.name}]" for t in impact]
     ident = stats.identifiability(whitened, best.x, names,
                                   np.concatenate([np.ones(n_free), 2.0 * np.ones(len(impact))]),
-                                  max_rel_se=max_rel_se) if k else None
+                                  max_rel_se=max_rel_se) if k and identify else None
     return FitResult(pred.model.name, values, {d.key: float(u) for d, u in
                                                zip(free, best.x[:n_free])}, taus, res, ll, k,
                      n_eff, bic, sigma, ident, float(best.cost))
@@ -218,7 +219,7 @@ def refit_specimens(pred: Predictor, trials: Sequence[Trial], values: Mapping[st
     per_case, taus, res = {}, {}, {}
     for case in sorted({t.case.key for t in trials}):
         f = fit_model(pred, [t for t in trials if t.case.key == case], tau_max, n_starts, seed,
-                      fix=fix)
+                      fix=fix, identify=False)  # the report's identifiability is calibration's
         per_case[case] = f.values
         taus.update(f.taus)
         res.update(f.residuals)
