@@ -239,9 +239,8 @@ _ERFC_SCALED = _chebyshev_fit(lambda x: (x * x).exp() * (1 - _erf_decimal(x)), F
 
 @point
 def _expm1_tail(r):
-    """w = expm1(r) - r = r (r Q(r)) for |r| <= 0.35 (degree-12 polynomial in all). Q, the
-    log kernel's R and acos's P are evaluated by Estrin's scheme (:func:`_poly`): the laws'
-    vector loops are bound by their dependency chains, which Horner's form makes longest."""
+    """w = expm1(r) - r = r (r Q(r)) for |r| <= 0.35 (degree-12 polynomial in all), Q by
+    Estrin's scheme (:func:`_poly`)."""
     r2 = r * r
     r4 = r2 * r2
     q = _poly(_EXPM1_Q, (r, r2, r4, r4 * r4))
@@ -292,7 +291,8 @@ def _poly(c, pw):
     """c[0] + c[1] u + c[2] u^2 + ... for a tuple ``c`` of constants, by Estrin's scheme, given
     pw = (u, u^2, u^4, ...). For jitted code: it is resolved while compiling into straight-line
     code (a vectorised caller's loop stays vectorised) whose dependency chain is about
-    2 log2(len(c)) deep instead of Horner's len(c)."""
+    2 log2(len(c)) deep instead of Horner's len(c). exp/expm1, log and acos use it: the laws'
+    vector loops are bound by their dependency chains (docs/performance.md, item 14)."""
     raise TypeError("_poly is resolved while compiling")
 
 
@@ -441,8 +441,8 @@ def erf(x):
     [0, 1]; 1 <= |x| <= 6: 1 - exp(-x^2) g(|x|), g = exp(x^2) erfc (an entire function) by its
     degree-29 Chebyshev interpolant on [1, 6] in powers of u = 0.4 |x| - 1.4 (the product is at
     most erfc(1) = 0.157, so its few-ulp error is a fraction of an ulp of the result); |x| > 6
-    is clamped to 6, which gives +-1 exactly (erfc(6) < 2.2e-17 rounds away). Both branches are computed and one is
-    selected. Relative error <= 2 ulp (tests/test_vecmath.py); erf(-x) = -erf(x),
+    is clamped to 6, which gives +-1 exactly (erfc(6) < 2.2e-17 rounds away). Both branches are
+    computed and one is selected. Relative error <= 2 ulp (tests/test_vecmath.py); erf(-x) = -erf(x),
     erf(-0.0) = -0.0, NaN gives NaN."""
     ax = abs(x)
     z = x * x
