@@ -28,3 +28,19 @@ def test_null_law_gives_zero_stress():
 
     sigma, c, w = NULL.kernel(NULL.params, (), 0, np.eye(3), 1e-6)
     assert sigma == (0.0,) * 6 and c == 50.0 and w == 0.0
+
+
+def test_import_makes_idle_openmp_workers_sleep_unless_told_otherwise():
+    """A spinning OpenMP worker would hold a core the element threads need (cordsim/__init__):
+    a fresh process gets PASSIVE; a value the user set is kept."""
+    import os
+    import subprocess
+    import sys
+
+    probe = "import cordsim, os; print(os.environ['OMP_WAIT_POLICY'])"
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    for given, expected in ((None, "PASSIVE"), ("ACTIVE", "ACTIVE")):
+        run_env = env if given is None else {**env, "OMP_WAIT_POLICY": given}
+        out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                             env=run_env, timeout=120, check=True).stdout.strip()
+        assert out == expected

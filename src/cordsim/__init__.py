@@ -7,6 +7,13 @@ in the key name and are converted once, in :mod:`cordsim.units`.
 Importing the package points Numba's on-disk cache (unless ``NUMBA_CACHE_DIR`` is already set) at
 ``.numba_cache/<source hash>`` inside the project: Numba does not notice when a function defined in
 another file changes, so a cache keyed by the whole package source can never serve stale code.
+
+It also makes idle OpenMP workers sleep (``OMP_WAIT_POLICY=PASSIVE``, unless the variable is set).
+The solver runs its element kernels on its own threads and its nodal loops as Numba parallel
+loops (OpenMP): a worker left spinning after a nodal loop holds a core the element threads need
+(``full``, 2 threads, 50k elements: 857-993 -> 687-768 ns per element-cycle on the 2-core VM;
+docs/performance.md, item 15). The OpenMP runtime reads the variable when it starts, at the
+first parallel loop, so it must be set on import.
 """
 
 import hashlib
@@ -43,6 +50,7 @@ def _numba_cache_dir() -> Path:
     return base / source_hash()
 
 
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 if "NUMBA_CACHE_DIR" not in os.environ:
     os.environ["NUMBA_CACHE_DIR"] = str(_numba_cache_dir())
     if "numba" in sys.modules:  # imported before cordsim: its config has already read the env
