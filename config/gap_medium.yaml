@@ -3,10 +3,11 @@
 #   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
 # Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
 # friction and cross-section fixed at their nominal values (the library varies the impact
-# velocity only), 8 library runs per candidate and case on a 1.8 mm mesh, one virtual specimen
-# per case on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord subcycled
-# (impact.subcycle 3; within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16
-# blind cases, the candidates and the decision thresholds are the full configuration's.
+# velocity only), 8 library runs per candidate and case (24 for pia_failure) on a 1.8 mm mesh,
+# one virtual specimen per case on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord
+# subcycled (impact.subcycle 3; within 0.005% of the unsubcycled maximum deformation at
+# 0.8 mm). The 16 blind cases, the candidates and the decision thresholds are the full
+# configuration's.
 meshes:
   builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
@@ -36,6 +37,8 @@ gap:
   library:
     impact_mesh: impact_h1.8_t0.13_quarter   # 1,248 elements
     n_runs: 8                # >= d + 2 for a 3-parameter effect + velocity
+    n_runs_by_effect:        # pia_failure's threshold response: 8 runs emulated it to 6% of the
+      pia_failure: 24        #   peak (docs/gap.md, "The mid-size blind suite"); 32 runs more
     n_baseline: 4
     n_validation: 1
     impact_window_ms: 12.0

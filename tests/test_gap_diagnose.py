@@ -84,6 +84,33 @@ def test_emulator_reproduces_the_analytic_model_off_design():
     assert val.rms_rel < 0.02
 
 
+def test_leave_one_out_is_exact_on_a_linear_response_and_pessimistic_on_the_analytic_one():
+    """A thin-plate spline with a linear tail reproduces a linear curve field exactly, so each
+    left-out run is predicted to round-off. On the analytic damage model the leave-one-out
+    error bounds the error at 200 fresh points from above (each refit has one run fewer, and a
+    left-out corner run is extrapolated), within a factor 2.5 (measured 1.4 at 20 runs, 1.5 at
+    40), and falls as the library grows."""
+    dims = space.dimensions("cord_damage", NUIS, "impact")
+    u = space.design(dims, 12, 4)
+    points = [space.point(dims, row) for row in u]
+    Y = (1.0 + u @ np.arange(1.0, len(dims) + 1.0))[:, None] * np.linspace(0.0, 1.0, 7)
+    loo = emulator.cross_validate(dims, np.arange(7.0), points, Y)
+    assert loo.n_runs == 12 and loo.max_rel < 1e-9
+    fresh = [space.point(dims, row) for row in space.design(dims, 200, 99)]
+    y_fresh = np.vstack([forward("impact_I", p) for p in fresh])
+    errors = []
+    for n in (20, 40):
+        points = [space.point(dims, row) for row in space.design(dims, n, 3)]
+        Y = np.vstack([forward("impact_I", p) for p in points])
+        loo = emulator.cross_validate(dims, GRID, points, Y).rms_rel
+        val = emulator.validate(emulator.fit(dims, GRID, points, Y), fresh, y_fresh).rms_rel
+        assert val <= loo <= 2.5 * val
+        errors.append(loo)
+    assert errors[1] < errors[0]
+    with pytest.raises(ValueError, match="need >= 2"):
+        emulator.cross_validate(dims, GRID, points[:1], Y[:1])
+
+
 def test_diagnosis_finds_the_true_effect_and_its_value(ems):
     """Data from cord_damage (softening 0.4): the winner is cord_damage, the fitted softening
     within 0.05 of 0.4 (12% of its 0-0.6 range; the emulator's error sets it), the two

@@ -75,6 +75,17 @@ def test_plan_names_designs_and_ranges():
         plan({**GAP, "nuisance": {**GAP["nuisance"], "friction": [0.3, 0.1]}}, ["none"])
 
 
+def test_plan_gives_a_candidate_its_own_library_size():
+    lib = {**GAP["library"], "n_runs": 2, "n_runs_by_effect": {"pia_failure": 5}}
+    runs = plan({**GAP, "library": lib}, ["none", "cord_damage", "pia_failure"])
+    count = {e: sum(1 for r in runs if r.startswith(f"{e}__") and "__d_" in r)
+             for e in ("none", "cord_damage", "pia_failure")}
+    assert count == {"none": 3, "cord_damage": 2, "pia_failure": 5}
+    with pytest.raises(ValueError, match=r"n_runs_by_effect: \['fluid_flow'\]"):
+        plan({**GAP, "library": {**lib, "n_runs_by_effect": {"fluid_flow": 3}}},
+             ["none", "pia_failure"])
+
+
 def test_scaled_mesh_scales_the_section_only(mesh):
     m = scaled_mesh(mesh, 1.1)
     np.testing.assert_allclose(m.nodes[:, :2], 1.1 * mesh.nodes[:, :2])

@@ -380,6 +380,9 @@ properties:
           impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           n_runs: {type: integer, minimum: 0, maximum: 10000}
+          n_runs_by_effect:
+            type: object
+            additionalProperties: {type: integer, minimum: 0, maximum: 10000}
           n_baseline: {type: integer, minimum: 1, maximum: 10000}
           n_validation: {type: integer, minimum: 0, maximum: 1000}
           seed: {type: integer, minimum: 0}

@@ -13,6 +13,7 @@ _, checks = emulators_from_library(library, {k: tuple(v) for k, v in p.nuisance.
                                    p.smoothing)
 rows = [{"emulator": k, "n_train": v["n_train"], "n_validation": v["n_runs"], "kind": v["kind"],
          "rms_error_rel_peak": v["rms_rel"], "max_error_rel_peak": v["max_rel"],
+         "loo_rms_error_rel_peak": v["loo_rms_rel"], "loo_max_error_rel_peak": v["loo_max_rel"],
          "source": "virtual (simulation library)"} for k, v in sorted(checks.items())]
 write_csv(pd.DataFrame(rows), snakemake.output[0])
 log.info("wrote %s (%d emulators)", snakemake.output[0], len(rows))

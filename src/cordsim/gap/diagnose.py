@@ -100,7 +100,8 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
                            ) -> tuple[dict[tuple[str, str], emulator.Emulator],
                                       dict[str, dict[str, Any]]]:
     """Emulators by (effect, case) from the library's training runs, and their validation on
-    the library's validation runs (``<effect>/<case>`` -> RMS and max error, share of peak)."""
+    the library's validation runs (``<effect>/<case>`` -> RMS and max error, share of peak) with
+    the training runs' leave-one-out errors (``loo_rms_rel``, ``loo_max_rel``)."""
     groups = load_runs(datasets)
     ems, checks = {}, {}
     for (effect, case, design), g in sorted(groups.items()):
@@ -111,8 +112,12 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
         val = groups.get((effect, case, "v"))
         if val is not None:
             v = emulator.validate(ems[(effect, case)], val["points"], val["Y"])
-            checks[f"{effect}/{case}"] = {**asdict(v), "n_train": len(g["points"]),
-                                          "kind": ems[(effect, case)].kind}
+            loo = (emulator.cross_validate(dims, g["x"], g["points"], g["Y"], smoothing)
+                   if len(g["points"]) >= 2 else None)
+            checks[f"{effect}/{case}"] = {
+                **asdict(v), "n_train": len(g["points"]), "kind": ems[(effect, case)].kind,
+                "loo_rms_rel": loo.rms_rel if loo else None,
+                "loo_max_rel": loo.max_rel if loo else None}
     return ems, checks
 
 

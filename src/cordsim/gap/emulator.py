@@ -11,6 +11,9 @@ interpolates the runs; with no dimension it is the mean curve. ``kind`` says whi
 
 :func:`validate` compares the emulator with runs it never saw and reports the RMS error as a share
 of the channel's peak, the number that bounds what a diagnosis through it can resolve.
+:func:`cross_validate` gives the same figures from the library alone (leave one run out, refit,
+predict it): an estimate over every training point rather than a few validation runs, slightly
+pessimistic because each refit has one run fewer.
 """
 
 from __future__ import annotations
@@ -74,9 +77,30 @@ class Validation:
 def validate(em: Emulator, points: Sequence[dict], Y: np.ndarray) -> Validation:
     """Error of ``em`` on runs that are not in its library."""
     Y = np.atleast_2d(np.asarray(Y, dtype=float))
-    pred = np.vstack([em.predict(p) for p in points])
+    return _errors(np.vstack([em.predict(p) for p in points]), Y)
+
+
+def cross_validate(dims: Sequence[Dimension], x: np.ndarray, points: Sequence[dict],
+                   Y: np.ndarray, smoothing: float = 0.0) -> Validation:
+    """Leave-one-out error of the emulator of these runs: each run predicted by the emulator of
+    the others (at least two runs)."""
+    Y = np.asarray(Y, dtype=float)
+    if len(points) < 2:
+        raise ValueError(f"cross_validate: {len(points)} run(s); need >= 2")
+    keep = np.ones(len(points), dtype=bool)
+    pred = []
+    for i in range(len(points)):
+        keep[i] = False
+        others = [p for p, k in zip(points, keep) if k]
+        pred.append(fit(dims, x, others, Y[keep], smoothing).predict(points[i]))
+        keep[i] = True
+    return _errors(np.vstack(pred), Y)
+
+
+def _errors(pred: np.ndarray, Y: np.ndarray) -> Validation:
+    """RMS and max error of predictions ``pred`` of curves ``Y`` (n, m), shares of peak |Y|."""
     peak = float(np.max(np.abs(Y)))
     err = (pred - Y) / peak
     per = np.sqrt(np.mean(err**2, axis=1))
-    return Validation(len(points), float(np.sqrt(np.mean(err**2))), float(np.max(np.abs(err))),
+    return Validation(len(Y), float(np.sqrt(np.mean(err**2))), float(np.max(np.abs(err))),
                       tuple(map(float, per)))

@@ -78,16 +78,24 @@ def run_name(effect: str, case: Case, design: str, k: int) -> str:
 def plan(gap: Mapping[str, Any], effects: Sequence[str]) -> dict[str, dict[str, Any]]:
     """Run name -> ``{"effect", "case", "point"}`` for every effect in ``effects`` (``none``
     included by the caller) and case of ``gap``: ``library.n_runs`` training points per effect
-    (``library.n_baseline`` for ``none``) and ``library.n_validation`` validation points."""
+    (``library.n_baseline`` for ``none``; ``library.n_runs_by_effect`` overrides a candidate's,
+    for one whose response is harder to emulate) and ``library.n_validation`` validation
+    points."""
     lib = gap["library"]
     nuis = space.nuisance_bounds(gap["nuisance"])
+    by_effect = dict(lib.get("n_runs_by_effect") or {})
+    unknown = sorted(set(by_effect) - (set(effects) - {space.BASELINE}))
+    if unknown:
+        raise ValueError(f"gap.library.n_runs_by_effect: {unknown} are not candidates of this "
+                         f"library; allowed: {sorted(set(effects) - {space.BASELINE})}")
     runs = {}
     for i, effect in enumerate(effects):
         for j, case in enumerate(cases(gap["cases"])):
             dims = space.dimensions(effect, nuis, case.channel)
             fixed = {k: v for k, v in space.fixed_nuisances(nuis).items()
                      if k not in {d.key for d in dims}}
-            n_train = lib["n_baseline"] if effect == space.BASELINE else lib["n_runs"]
+            n_train = (lib["n_baseline"] if effect == space.BASELINE
+                       else by_effect.get(effect, lib["n_runs"]))
             for design, n, seed in (("d", n_train, lib["seed"]),
                                     ("v", lib["n_validation"], lib["seed"] + 7919)):
                 if n == 0:
