@@ -3,6 +3,8 @@ speed is measured by the command, not by tests)."""
 
 import json
 
+import pytest
+
 from cordsim import bench
 
 
@@ -15,10 +17,22 @@ def test_benchmark_reports_every_row(tmp_path):
     for r in records:
         for key in ("kernel_ns_per_element_cycle", "kernel_cpu_ns_per_element_cycle",
                     "kinematics_cpu_ns_per_element_cycle", "cycle_cpu_ns_per_element_cycle",
-                    "cycle_over_kernel",
+                    "cycle_over_kernel", "history_precision",
                     "bytes_per_element", "peak_rss_mb", "machine", "commit"):
             assert key in r
         assert r["kinematics_cpu_ns_per_element_cycle"] > 0.0
+
+
+def test_float32_histories_take_half_their_bytes_off_the_element():
+    """``--history-precision float32``: the per-element memory drops by half the QLV history
+    (1 + 3 terms, 6 components, 4 bytes saved each, over the state's whole blocks of points)."""
+    from cordsim.solver.elements import state_points
+
+    size = {p: bench.model_bytes_per_element(bench._engine(64, "full", history_precision=p))
+            for p in ("float64", "float32")}
+    ne = bench._engine(64, "full").hexes.shape[0]
+    saved = 4 * 6 * 4 * state_points("full", ne) / ne
+    assert size["float64"] - size["float32"] == pytest.approx(saved, rel=1e-12)
 
 
 def test_null_law_gives_zero_stress():

@@ -55,6 +55,9 @@ def test_smoke_config_is_valid(config):
             "materials.cord.viscoelastic.prony[1].G = 1.5: must be >= 0 and <= 1",
         ),
         (("materials", "cord", "bulk_form"), "ln", "materials.cord.bulk_form = 'ln': must be one of"),
+        (("materials", "cord", "viscoelastic", "history_precision"), "float16",
+         "materials.cord.viscoelastic.history_precision = 'float16': must be one of 'float64', "
+         "'float32'"),
     ],
 )
 def test_bad_value_names_key_value_and_range(config, path, value, expected):
@@ -121,5 +124,6 @@ def test_schema_choices_mirror_the_material_declarations():
     schema = yaml.safe_load(SCHEMA.read_text())
     assert tuple(schema["$defs"]["ogden"]["properties"]["bulk_form"]["enum"]) == \
         CHOICES["ogden"][0].options
-    assert tuple(schema["$defs"]["viscoelastic"]["properties"]["reading"]["enum"]) == \
-        CHOICES["viscoelastic"][0].options
+    for choice in CHOICES["viscoelastic"]:
+        assert tuple(schema["$defs"]["viscoelastic"]["properties"][choice.key]["enum"]) == \
+            choice.options

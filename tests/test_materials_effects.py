@@ -281,8 +281,13 @@ def test_variants_are_objective(spec):
     np.testing.assert_allclose(wr, w, rtol=1e-10)
 
 
+CORD_F32 = with_(CORD, viscoelastic={**CORD["viscoelastic"], "history_precision": "float32"})
+
+
 @pytest.mark.parametrize("spec", [with_(CORD, damage=DAMAGE, drainage=DRAINAGE),
-                                  with_(PIA, failure=FAILURE)], ids=["cord", "pia"])
+                                  with_(PIA, failure=FAILURE), CORD_F32,
+                                  with_(CORD_F32, damage=DAMAGE)],
+                         ids=["cord", "pia", "qlv_float32", "cord_float32"])
 def test_variant_block_loop_vectorises(spec):
     """The solver's loop over a block of points compiles to vector code with every variant: a
     libm call in a variant (damage had math.erf) keeps it scalar, 4-5x slower per point."""
@@ -294,6 +299,27 @@ def test_variant_block_loop_vectorises(spec):
     loop = dispatch._block_loop_uncached  # compiled here, so its IR is at hand
     loop(*args)
     assert " x double>" in loop.inspect_llvm(tuple(numba.typeof(a) for a in args))
+
+
+@pytest.mark.parametrize("spec", [CORD, with_(CORD, damage=DAMAGE, drainage=DRAINAGE)],
+                         ids=["qlv", "variant"])
+def test_float32_histories_halve_their_memory_and_stay_within_rounding(spec):
+    """``history_precision: float32`` over an impact-like history (65% uniaxial compression and
+    release in 6 ms, then rest, to 25 ms at the impact runs' 1.3 us step: 19,231 steps). Each
+    step rounds the stored histories once, a random walk of about sqrt(n) 2^-24 (1 + sum G) =
+    1.4e-5 of the stress; the stress stays within that of the float64 run (measured 3.4e-6 for
+    the QLV cord, 8.5e-7 with damage and drainage), differs from it (the option acts) and the
+    history array takes half the bytes."""
+    dt = 1.3e-6
+    t = np.arange(0.0, 25e-3, dt)
+    lam = 1.0 - 0.65 * np.sin(np.pi * np.minimum(t, 6e-3) / 6e-3)
+    path = [np.diag([v, v**-0.5, v**-0.5]) for v in lam]
+    single = with_(spec, viscoelastic={**spec["viscoelastic"], "history_precision": "float32"})
+    m64, m32 = build(spec), build(single)
+    assert m32.new_state(4).history.nbytes * 2 == m64.new_state(4).history.nbytes
+    s64, s32 = run(m64, path, dt)[0], run(m32, path, dt)[0]
+    err = np.abs(s32 - s64).max() / np.abs(s64).max()
+    assert 0.0 < err < math.sqrt(len(t)) * 2.0**-24 * (1.0 + 0.735)
 
 
 @pytest.mark.slow

@@ -8,6 +8,7 @@ CPU time, and the law's is the difference.
 
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
+    python -m cordsim.bench --history-precision float32   # QLV histories stored in float32
 
 Writes a JSON list of records to ``results/bench/solver.json``. The first cycle's time (compile,
 or load from the disk cache) is reported per formulation.
@@ -46,14 +47,17 @@ def _commit() -> str:
         return "unknown"
 
 
-def _engine(n_elements: int, formulation: str, material: Material | None = None):
+def _engine(n_elements: int, formulation: str, material: Material | None = None,
+            history_precision: str = "float64"):
     from cordsim.materials import build
     from cordsim.solver.boxmesh import box_mesh
     from cordsim.solver.engine import Engine
     from cordsim.solver.model import NodalBC, PartSpec
     n = max(1, round((n_elements / 4) ** (1 / 3)))
     mesh = box_mesh((2e-3 * n, 2e-3 * n, 16e-3 * n), (n, n, 4 * n))
-    material = build(CORD) if material is None else material
+    cord = {**CORD, "viscoelastic": {**CORD["viscoelastic"],
+                                      "history_precision": history_precision}}
+    material = build(cord) if material is None else material
     eng = Engine(mesh, {"box": PartSpec(material, formulation)},
                  bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2)),
                       NodalBC(mesh.node_sets["zmax"], (2,), "velocity", lambda t: -1.0)])
@@ -85,7 +89,8 @@ def _best_of(repeats: int, cycles: int, step) -> tuple[float, float]:
     return wall, cpu
 
 
-def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeats: int) -> dict:
+def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeats: int,
+            history_precision: str = "float64") -> dict:
     """One benchmark record (the engine is compressed so the material does real work)."""
     numba.set_num_threads(threads)
     bare = _engine(n_elements, formulation, NULL)
@@ -94,7 +99,7 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
                                  lambda: bare.element_pass(bare.dt_half, bare.dt_half))
     del bare  # one engine at a time, so that the peak RSS is one model's
     gc.collect()
-    eng = _engine(n_elements, formulation)
+    eng = _engine(n_elements, formulation, history_precision=history_precision)
     ne = eng.hexes.shape[0]
     t0 = time.perf_counter()
     eng.cycle()  # first call compiles (or loads) the kernels
@@ -105,6 +110,7 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
     whole, whole_cpu = _best_of(repeats, cycles, eng.cycle)
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
+            "history_precision": history_precision,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
             "kinematics_cpu_ns_per_element_cycle": kinematics_cpu / ne * 1e9,
@@ -139,13 +145,15 @@ def main(argv: list[str] | None = None) -> int:
                     choices=["full", "reduced"])
     ap.add_argument("--cycles", type=int, default=10, help="cycles per timed run")
     ap.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported")
+    ap.add_argument("--history-precision", default="float64", choices=["float64", "float32"],
+                    help="storage of the cord's QLV histories")
     ap.add_argument("--out", default="results/bench/solver.json")
     args = ap.parse_args(argv)
     for key in ("elements", "threads", "cycles", "repeats"):
         for v in np.atleast_1d(getattr(args, key)):
             if v < 1:
                 raise SystemExit(f"--{key} {v}: allowed >= 1")
-    records = [measure(ne, form, th, args.cycles, args.repeats)
+    records = [measure(ne, form, th, args.cycles, args.repeats, args.history_precision)
                for form in args.formulations for ne in args.elements for th in args.threads]
     speedups(records)
     print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
@@ -159,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['cycle_cpu_ns_per_element_cycle']:9.0f} {r['cycle_over_kernel']:12.2f} "
               f"{r.get('speedup_over_1_thread', math.nan):8.2f} {r['bytes_per_element']:9.0f} "
               f"{r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}", file=sys.stderr)
-    print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; CPU ns = process "
+    print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; QLV histories "
+          f"{args.history_precision}; CPU ns = process "
           "CPU time (all threads) per element-cycle; kinem. CPU = the same with a do-nothing law "
           "(the law costs the difference); cycle CPU = the whole cycle's (less the kernel's CPU "
           "ns: the nodal work, contact-free)", file=sys.stderr)

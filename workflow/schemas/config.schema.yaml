@@ -22,6 +22,7 @@ $defs:
     required: [reading, prony]
     properties:
       reading: {enum: [overstress, normalized]}
+      history_precision: {enum: [float64, float32]}
       prony: {type: array, minItems: 1, maxItems: 6, items: {$ref: "#/$defs/prony_term"}}
   damage:
     type: object

@@ -50,6 +50,7 @@ def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
     """Validate ``spec`` (``key`` names it in errors) and build its :class:`Material`."""
     law_spec, visco = validate(spec, key)
     variants = validate_variants(spec, key)
+    precision = "float64" if visco is None else visco.history_precision
     law = LAWS[spec["model"]]
     elastic = law.make_params(law_spec)
     K, mu0 = law.small_strain_moduli(elastic)
@@ -59,7 +60,7 @@ def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
                         variant.KERNELS[spec["model"]],
                         math.sqrt((K + 4.0 / 3.0 * p.qlv.shear_factor * mu0) / law_spec.density),
                         None if visco is None else visco.reading,
-                        lambda n: variant.new_state(p, n))
+                        lambda n: variant.new_state(p, n, precision))
     if visco is None:
         return Material(spec["model"], law_spec.density, elastic, law.kernel,
                         math.sqrt((K + 4.0 / 3.0 * mu0) / law_spec.density), None,
@@ -68,7 +69,7 @@ def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
     n_terms = len(visco.G)
     return Material(spec["model"], law_spec.density, params, law.kernel_qlv,
                     math.sqrt((K + 4.0 / 3.0 * params.shear_factor * mu0) / law_spec.density),
-                    visco.reading, lambda n: viscoelastic.new_state(n, n_terms))
+                    visco.reading, lambda n: viscoelastic.new_state(n, n_terms, precision))
 
 
 __all__ = ["CHOICES", "LAWS", "PARAMETERS", "Material", "NoState", "Param", "build"]

@@ -120,6 +120,9 @@ CHOICES: dict[str, tuple[Choice, ...]] = {
     "linear_elastic": (),
     "viscoelastic": (
         Choice("reading", ("overstress", "normalized"), "which reading of the paper's Eqs. 2-5"),
+        Choice("history_precision", ("float64", "float32"),
+               "storage of the Prony histories (float32 halves their memory; the arithmetic "
+               "stays float64; docs/performance.md)"),
     ),
 }
 
@@ -146,11 +149,13 @@ class LinearElasticSpec:
 
 @dataclass(frozen=True)
 class ViscoelasticSpec:
-    """QLV Prony series: reading and per-term G_i (1) and beta_i (1/s)."""
+    """QLV Prony series: reading, per-term G_i (1) and beta_i (1/s), and the dtype its histories
+    are stored in."""
 
     reading: str
     G: tuple[float, ...]
     beta: tuple[float, ...]
+    history_precision: str = "float64"
 
 
 @dataclass(frozen=True)
@@ -230,7 +235,8 @@ def _viscoelastic(spec: Any, key: str) -> ViscoelasticSpec:
     G = tuple(t["G"] for t in parsed)
     if sum(G) >= 1.0:
         raise ValueError(f"{key}.prony: sum of G = {sum(G):g}: must be < 1 (paper's constraint)")
-    return ViscoelasticSpec(values["reading"], G, tuple(t["beta_per_s"] for t in parsed))
+    return ViscoelasticSpec(values["reading"], G, tuple(t["beta_per_s"] for t in parsed),
+                            values["history_precision"])
 
 
 def _section(spec: Any, key: str, params: tuple[Param, ...], choices: tuple[Choice, ...],

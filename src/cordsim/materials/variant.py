@@ -153,10 +153,11 @@ def make_params(elastic: NamedTuple, visco: ViscoelasticSpec | None, moduli: tup
                   if "drainage" in variants else None))
 
 
-def new_state(p: VariantParams, n_points: int) -> VariantState:
-    """Zero state (the reference configuration is stress-free and undamaged)."""
+def new_state(p: VariantParams, n_points: int, precision: str = "float64") -> VariantState:
+    """Zero state (the reference configuration is stress-free and undamaged); the QLV
+    histories in ``precision``."""
     def width(params: NamedTuple | None, n: int) -> np.ndarray:
         return np.zeros((0 if params is None else n, n_points))
-    return VariantState(history=viscoelastic.new_history(n_points, len(p.qlv.G)),
+    return VariantState(history=viscoelastic.new_history(n_points, len(p.qlv.G), precision),
                         W_max=width(p.damage, 1), kappa=width(p.failure, 1),
                         S_vol_prev=width(p.drainage, 6), H_vol=width(p.drainage, 6))

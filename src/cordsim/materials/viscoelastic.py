@@ -71,14 +71,16 @@ def make_params(elastic: NamedTuple, spec: ViscoelasticSpec) -> QLVParams:
 PREVIOUS = 0
 
 
-def new_history(n_points: int, n_terms: int) -> np.ndarray:
-    """Zero QLV history array (the reference configuration is stress-free)."""
-    return np.zeros((1 + n_terms, 6, n_points))
+def new_history(n_points: int, n_terms: int, precision: str = "float64") -> np.ndarray:
+    """Zero QLV history array (the reference configuration is stress-free), stored in
+    ``precision`` (``float32``: half the memory; each update is computed in float64 and
+    rounded once when stored)."""
+    return np.zeros((1 + n_terms, 6, n_points), dtype=np.dtype(precision))
 
 
-def new_state(n_points: int, n_terms: int) -> QLVState:
+def new_state(n_points: int, n_terms: int, precision: str = "float64") -> QLVState:
     """Zero histories (the reference configuration is stress-free)."""
-    return QLVState(history=new_history(n_points, n_terms))
+    return QLVState(history=new_history(n_points, n_terms, precision))
 
 
 @point
