@@ -1,5 +1,5 @@
 # The gap stage (issue 7) at workstation scale: an overlay on config/config.yaml that runs on the
-# 2-core machine in about 50 minutes with -j2 (docs/gap.md, "The mid-size blind suite"):
+# 2-core machine in about 1.5 hours with -j2 (docs/gap.md, "The mid-size blind suite"):
 #   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
 # Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
 # friction and cross-section fixed at their nominal values (the library varies the impact
