@@ -28,9 +28,9 @@ def test_float32_histories_take_half_their_bytes_off_the_element():
     (1 + 3 terms, 6 components, 4 bytes saved each, over the state's whole blocks of points)."""
     from cordsim.solver.elements import state_points
 
-    size = {p: bench.model_bytes_per_element(bench._engine(64, "full", history_precision=p))
-            for p in ("float64", "float32")}
-    ne = bench._engine(64, "full").hexes.shape[0]
+    engines = {p: bench._engine(64, "full", history_precision=p) for p in ("float64", "float32")}
+    size = {p: bench.model_bytes_per_element(e) for p, e in engines.items()}
+    ne = engines["float64"].hexes.shape[0]
     saved = 4 * 6 * 4 * state_points("full", ne) / ne
     assert size["float64"] - size["float32"] == pytest.approx(saved, rel=1e-12)
 

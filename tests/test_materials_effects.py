@@ -319,7 +319,8 @@ def test_float32_histories_halve_their_memory_and_stay_within_rounding(spec):
     assert m32.new_state(4).history.nbytes * 2 == m64.new_state(4).history.nbytes
     s64, s32 = run(m64, path, dt)[0], run(m32, path, dt)[0]
     err = np.abs(s32 - s64).max() / np.abs(s64).max()
-    assert 0.0 < err < math.sqrt(len(t)) * 2.0**-24 * (1.0 + 0.735)
+    sum_g = sum(term["G"] for term in spec["viscoelastic"]["prony"])
+    assert 0.0 < err < math.sqrt(len(t)) * 2.0**-24 * (1.0 + sum_g)
 
 
 @pytest.mark.slow
