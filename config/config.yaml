@@ -60,6 +60,7 @@ meshes:
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.27, symmetry: quarter}
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
     - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}  # gap library
+    - {case: impact, element_size_mm: 1.0, pia_thickness_mm: 0.13, symmetry: quarter}  # refinement
 
 # Single-element responses and material fits (cordsim.fitting; Table 1, Figs 4-5).
 single_element:                       # the uniaxial tests of Figs 4-5 (model and virtual data)
@@ -201,6 +202,9 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     n_runs: 24               # Latin-hypercube runs per candidate and case (<= 6 dimensions)
     n_baseline: 12           # runs of the baseline per case (nuisances only, <= 3 dimensions)
     n_validation: 3          # fresh runs per effect and case, never in the emulator's library
+    refinement:              # the baseline's runs again on a finer mesh: their difference is the
+      impact_mesh: impact_h1_t0.13_quarter  # discretisation mode every fit may add (not the
+                                            # virtual mesh; indentation: none yet)
     seed: 20261212
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
     grid_step_ms: 0.05       # the emulated trajectory's time step (20 kHz > 4,500 Hz samples)
@@ -225,6 +229,8 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0
+    discretisation_amplitude: [0.0, 5.0]  # the mode's amplitude: 0 the library mesh, 1 the
+                             # refinement; the converged limit at order 2 is 1/(1-(1/1.2)^2) = 3.3
   virtual:                   # virtual experiments (labelled virtual everywhere)
     impact_mesh: impact_h0.8_t0.13_quarter          # not the library's mesh
     indentation_mesh: indentation_h0.6_t0.13_quarter

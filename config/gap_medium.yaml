@@ -41,12 +41,15 @@ gap:
       pia_failure: 24        #   peak (docs/gap.md, "The mid-size blind suite"); 32 runs more
     n_baseline: 4
     n_validation: 1
+    refinement:              # the baseline's runs again on 1.2 mm: the discretisation mode
+      impact_mesh: impact_h1.2_t0.13_quarter   # (docs/gap.md, "A fifth run")
     impact_window_ms: 12.0
   nuisance:
     friction: [0.1, 0.1]     # the paper's value, not varied (cost: one more library dimension)
     cord_scale: [1.0, 1.0]
   diagnosis:
     calibration: [impact_I]
+    discretisation_amplitude: [0.0, 3.0]   # 1/(1 - 1.2/1.8): the converged limit at order 1
   virtual:
     impact_mesh: impact_h1.5_t0.13_quarter   # 1,880 elements: not the library's mesh
     n_trials: 1

@@ -56,6 +56,7 @@ gap:                         # coarse and few: every gap rule runs; nothing here
     n_runs: 6                # = d + 2 for a 3-parameter effect + velocity: the smallest
     n_baseline: 3            #   library with a thin-plate-spline emulator
     n_validation: 1
+    refinement: {impact_mesh: impact_h1_t0.13_quarter}  # the discretisation mode's runs
     impact_window_ms: 4.8    # smoke impact end_time_ms is 5
   nuisance:                  # smoke: only the velocity varies (fewer dimensions, fewer runs)
     friction: [0.1, 0.1]

@@ -10,11 +10,15 @@ model exactly as on simulation runs."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
+import xarray as xr
+
 from cordsim.gap import emulator, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
 
@@ -23,17 +27,21 @@ GRID = np.arange(0.0, 9e-3 + 1e-9, 0.05e-3)
 PELLET_T = {"I": 4e-3, "II": 3.5e-3}
 
 
-def forward(case: str, values: dict) -> np.ndarray:
+def forward(case: str, values: dict, mesh_error: float = 0.0) -> np.ndarray:
+    """The analytic trajectory; ``mesh_error`` (a coarse mesh's error) adds that share of the
+    peak as a third harmonic over the contact: a shape no parameter or nuisance makes."""
     pellet = case.split("_")[1]
     s = values.get("cord_damage.softening", 0.0)
     g = values.get("rate_extension.G", 0.0)
-    t_load = 0.5 * PELLET_T[pellet] * values["cord_scale"] * (1 - g) * (1 + values["friction"])
-    t_unl = 0.5 * PELLET_T[pellet] * values["cord_scale"] * (1 + 2 * s)
+    t_half = 0.5 * PELLET_T[pellet] * values["cord_scale"]
+    t_load = t_half * (1 - g) * (1 + values["friction"])
+    t_unl = t_half * (1 + 2 * s)
     amp = values["velocity_m_s"] * 2 * t_load / np.pi
     t = GRID
     y = np.where(t < t_load, amp * np.sin(0.5 * np.pi * t / t_load),
                  amp * np.cos(0.5 * np.pi * np.minimum(t - t_load, t_unl) / t_unl))
     after = t > t_load + t_unl
+    y = y + mesh_error * amp * np.sin(3 * np.pi * np.minimum(t / (t_load + t_unl), 1.0))
     return np.where(after, -amp * 0.5 * np.pi / t_unl * (t - t_load - t_unl), y)
 
 
@@ -182,3 +190,47 @@ def test_held_out_cases_get_their_own_specimen_nuisances(ems):
     rep = diagnose(data, ems, settings())
     assert rep["cause"] == "none", rep["cause_reason"]
     assert rep["shrinkage"]["before"]["held_out"]["total_rel_rms"] < 0.01
+
+
+def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect():
+    """The library's 'mesh' adds a 6% error over the contact and its refinement 2.7% (an h^2
+    error at 2/3 of the size); the data are the converged model (no error). Without the mode the
+    coarse baseline misses the data by more than the 2% threshold (measured 3.0%) and the
+    diagnosis reports a gap; with it the baseline fits to the noise (0.1%): cause none, and the
+    amplitude is the extrapolation's 1 / (1 - 4/9) = 1.8 within the emulator's error (0.05;
+    measured 1.802). Data with damage (softening 0.4) still give cord_damage at its value
+    within 0.05 (measured 0.377; the damage runs' own mesh error is stretched with their
+    unloading, so the baseline's mode removes it only in part) and a held-out gap below 1%."""
+    coarse, fine = 0.06, 0.06 * 4 / 9
+
+    def runs(effect, error, n, seed, design):
+        out = {}
+        for case in ("impact_I", "impact_II"):
+            dims = space.dimensions(effect, NUIS, "impact")
+            for k, u in enumerate(space.design(dims, n, seed)):
+                p = space.point(dims, u)
+                out[f"{effect}__{case}__{design}_{k:03d}"] = xr.Dataset(
+                    {"y": ("x", forward(case, p, error))}, coords={"x": GRID},
+                    attrs={"point": json.dumps(p)})
+        return out
+
+    lib = {**runs("none", coarse, 20, 3, "d"), **runs("refined", fine, 20, 3, "d"),
+           **runs("cord_damage", coarse, 40, 3, "d"),
+           **runs("rate_extension", coarse, 40, 3, "d")}
+    with_mode, checks = emulators_from_library(lib, NUIS)
+    assert ("refined", "impact_I") in with_mode and "refined/impact_I" not in checks
+    without = {k: v for k, v in with_mode.items() if k[0] != "refined"}
+    converged = trials_from(NOMINAL, np.random.default_rng(1))
+    rep = diagnose(converged, without, settings())
+    assert rep["cause"] != "none"
+    assert rep["shrinkage"]["before"]["calibration"]["total_rel_rms"] > 0.02
+    rep = diagnose(converged, with_mode, settings())
+    assert rep["cause"] == "none", rep["cause_reason"]
+    base = next(r for r in rep["ranking"] if r["model"] == "none")
+    assert base["nuisances"][space.DISCRETISATION] == pytest.approx(1.8, abs=0.05)
+    damaged = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
+    rep = diagnose(damaged, with_mode, settings())
+    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    assert rep["ranking"][0]["parameters"]["cord_damage.softening"] == pytest.approx(0.4,
+                                                                                     abs=0.05)
+    assert rep["shrinkage"]["after"]["held_out"]["total_rel_rms"] < 0.01

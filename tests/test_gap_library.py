@@ -41,7 +41,9 @@ IMPACT = {"pellets": [{"name": "I", "face_area_mm2": 314.0}], "pellet_mass_g": 7
 LIBRARY = {"grid_step_ms": 0.05, "impact_window_ms": 2.0, "compression_step": 0.01,
            "final_compression": 0.5, "indentation_rates": []}
 NUIS = {"friction": (0.1, 0.1), "velocity_m_s": (2.5, 3.5), "cord_scale": (1.0, 1.0)}
-GAP = {"library": {"n_runs": 0, "n_baseline": 3, "n_validation": 1, "seed": 5},
+GAP = {"library": {"impact_mesh": "impact_h1.5_t0.13_quarter",
+                   "indentation_mesh": "indentation_h0.8_t0.13_quarter",
+                   "n_runs": 0, "n_baseline": 3, "n_validation": 1, "seed": 5},
        "nuisance": {k: list(v) for k, v in NUIS.items()},
        "cases": {"impact_pellets": ["I"], "indentation_rates_per_s": []}}
 
@@ -84,6 +86,29 @@ def test_plan_gives_a_candidate_its_own_library_size():
     with pytest.raises(ValueError, match=r"n_runs_by_effect: \['fluid_flow'\]"):
         plan({**GAP, "library": {**lib, "n_runs_by_effect": {"fluid_flow": 3}}},
              ["none", "pia_failure"])
+
+
+def test_plan_repeats_the_baseline_on_the_refinement_mesh():
+    """``refinement``: every baseline run again on the finer mesh at the same point (the
+    discretisation mode is their difference); the other effects' runs are not repeated."""
+    lib = {**GAP["library"], "n_runs": 2,
+           "refinement": {"impact_mesh": "impact_h1.2_t0.13_quarter"}}
+    runs = plan({**GAP, "library": lib}, ["none", "cord_damage"])
+    refined = {r: p for r, p in runs.items() if p["effect"] == space.REFINED}
+    assert sorted(refined) == ["refined__impact_I__d_000", "refined__impact_I__d_001",
+                               "refined__impact_I__d_002", "refined__impact_I__v_000"]
+    for name, p in refined.items():
+        base = runs[name.replace("refined", "none", 1)]
+        assert p["point"] == base["point"] and p["case"] == base["case"]
+        assert (p["mesh"], base["mesh"]) == ("impact_h1.2_t0.13_quarter",
+                                             "impact_h1.5_t0.13_quarter")
+    assert {p["mesh"] for p in runs.values() if p["effect"] == "cord_damage"} == {
+        "impact_h1.5_t0.13_quarter"}
+    with pytest.raises(ValueError, match="the library's own mesh"):
+        plan({**GAP, "library": {**lib, "refinement": {"impact_mesh": lib["impact_mesh"]}}},
+             ["none"])
+    with pytest.raises(ValueError, match=r"refinement: unknown keys \['impact'\]"):
+        plan({**GAP, "library": {**lib, "refinement": {"impact": "x"}}}, ["none"])
 
 
 def test_scaled_mesh_scales_the_section_only(mesh):

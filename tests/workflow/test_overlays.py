@@ -13,7 +13,7 @@ pytestmark = pytest.mark.workflow
 def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir):
     """config/gap_medium.yaml (docs/gap.md): 16 blind cases, each one virtual job and one
     diagnosis, and per case of 2 pellets 4 baseline, 3 candidates x 8, pia_failure 24 and 5
-    validation runs."""
+    validation runs, and the baseline's 5 again on the refinement mesh."""
     out = subprocess.run(["snakemake", "-n", "--configfile", "config/gap_medium.yaml", "--",
                           "results/tables/gap_blind.csv"],
                          cwd=smoke_dir, capture_output=True, text=True)
@@ -21,5 +21,5 @@ def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir):
     jobs = parse_job_stats(out.stdout + out.stderr)
     gap = {rule: jobs.get(rule) for rule in ("gap_library_run", "gap_virtual",
                                              "gap_diagnose_blind", "gap_blind_summary")}
-    assert gap == {"gap_library_run": 114, "gap_virtual": 16, "gap_diagnose_blind": 16,
+    assert gap == {"gap_library_run": 124, "gap_virtual": 16, "gap_diagnose_blind": 16,
                    "gap_blind_summary": 1}

@@ -10,6 +10,7 @@ import re
 
 from cordsim.experimental import find_files
 from cordsim.gap.library import plan as gap_plan
+from cordsim.gap.library import run_settings
 from cordsim.gap.space import BASELINE
 
 GAP = config["gap"]
@@ -20,13 +21,10 @@ GAP_MATERIALS = {"cord": config["materials"]["cord"], "pia": config["materials"]
 GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
 # digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
 GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files("indentation")]
-# channel -> the library's mesh file (a case key starts with its channel: impact_I, indentation_r5)
-GAP_LIBRARY_MESH = {ch: f"results/meshes/{GAP['library'][f'{ch}_mesh']}.npz"
-                    for ch in ("impact", "indentation")}
 GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.pdf"]
 # Each job gets the impact / indentation section only if one of its cases is of that channel
 # (None otherwise), so that a value of the other case never reruns it.
-GAP_SIM = dict(library=GAP["library"], materials=GAP_MATERIALS)
+GAP_SIM = dict(library=run_settings(GAP["library"]), materials=GAP_MATERIALS)
 
 if GAP["enabled"]:
     STAGE_TARGETS.extend([
@@ -42,7 +40,7 @@ if GAP["enabled"]:
 rule gap_library_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: GAP_LIBRARY_MESH[GAP_PLAN[w.run]["case"].split("_")[0]],
+        mesh=lambda w: f"results/meshes/{GAP_PLAN[w.run]['mesh']}.npz",
     output:
         "results/gap/library/{run}.nc",
     params:

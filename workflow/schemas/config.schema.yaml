@@ -384,6 +384,12 @@ properties:
           n_runs_by_effect:
             type: object
             additionalProperties: {type: integer, minimum: 0, maximum: 10000}
+          refinement:
+            type: object
+            additionalProperties: false
+            properties:
+              impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
+              indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           n_baseline: {type: integer, minimum: 1, maximum: 10000}
           n_validation: {type: integer, minimum: 0, maximum: 1000}
           seed: {type: integer, minimum: 0}
@@ -429,6 +435,11 @@ properties:
           max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
           n_starts: {type: integer, minimum: 1, maximum: 100}
           seed: {type: integer, minimum: 0}
+          discretisation_amplitude:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, minimum: 0, maximum: 10}
       virtual:
         type: object
         additionalProperties: false

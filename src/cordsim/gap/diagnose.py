@@ -64,6 +64,7 @@ class DiagnosisSettings:
     max_rel_se: float = 0.25
     n_starts: int = 4
     seed: int = 0
+    discretisation_amplitude: tuple[float, float] = (0.0, 3.0)
 
     def __post_init__(self) -> None:
         _check("calibration", self.calibration, len(self.calibration) > 0, "at least one case")
@@ -80,17 +81,21 @@ class DiagnosisSettings:
                "(0, 1]")
         _check("max_rel_se", self.max_rel_se, 0 < self.max_rel_se <= 1, "(0, 1]")
         _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
+        amp = self.discretisation_amplitude
+        _check("discretisation_amplitude", list(amp),
+               len(amp) == 2 and 0.0 <= amp[0] < amp[1] <= 10.0,
+               "[low, high] with 0 <= low < high <= 10")
 
     @classmethod
     def from_config(cls, section: Mapping[str, Any], candidates: Sequence[str]
                     ) -> DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
-                   "seed"}
+                   "seed", "discretisation_amplitude"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
-        kw = {k: v for k, v in section.items() if k not in ("timing_offset_max_ms",
-                                                             "calibration")}
+        kw = {k: tuple(v) if k == "discretisation_amplitude" else v
+              for k, v in section.items() if k not in ("timing_offset_max_ms", "calibration")}
         return cls(calibration=tuple(section["calibration"]), candidates=tuple(candidates),
                    tau_max=1e-3 * section.get("timing_offset_max_ms", 0.5), **kw)
 
@@ -101,8 +106,14 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
                                       dict[str, dict[str, Any]]]:
     """Emulators by (effect, case) from the library's training runs, and their validation on
     the library's validation runs (``<effect>/<case>`` -> RMS and max error, share of peak) with
-    the training runs' leave-one-out errors (``loo_rms_rel``, ``loo_max_rel``)."""
+    the training runs' leave-one-out errors (``loo_rms_rel``, ``loo_max_rel``). Where the library
+    has ``refined`` runs, ``("refined", case)`` emulates the discretisation mode: refined minus
+    baseline at the baseline's own points (its errors are shares of the mode's peak)."""
     groups = load_runs(datasets)
+    for (effect, case, design), g in list(groups.items()):
+        if effect == space.REFINED:
+            groups[(effect, case, design)] = _mode(g, groups.get((space.BASELINE, case, design)),
+                                                   case, design)
     ems, checks = {}, {}
     for (effect, case, design), g in sorted(groups.items()):
         if design != "d":
@@ -119,6 +130,16 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
                 "loo_rms_rel": loo.rms_rel if loo else None,
                 "loo_max_rel": loo.max_rel if loo else None}
     return ems, checks
+
+
+def _mode(refined: Mapping[str, Any], base: Mapping[str, Any] | None, case: str, design: str
+          ) -> dict[str, Any]:
+    """The discretisation mode's runs: refined minus baseline curves at the same points."""
+    if (base is None or refined["points"] != base["points"]
+            or not np.array_equal(refined["x"], base["x"])):
+        raise ValueError(f"library: the refined runs of {case} ({design}) are not the baseline's "
+                         "points on the same grid; rebuild them with the library's plan")
+    return {**refined, "Y": refined["Y"] - base["Y"]}
 
 
 def _model_names(settings: DiagnosisSettings) -> list[str]:
@@ -151,7 +172,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     fits: dict[str, FitResult] = {}
     preds: dict[str, Predictor] = {}
     for name in _model_names(settings):
-        pred = Predictor(model_for(name), emulators)
+        pred = Predictor(model_for(name), emulators, settings.discretisation_amplitude)
         preds[name] = pred
         fits[name] = fit_model(pred, cal, settings.tau_max, settings.n_starts, settings.seed,
                                max_rel_se=settings.max_rel_se)

@@ -3,9 +3,17 @@
 A model's prediction for a case is its emulator's curve at the point (effect parameters +
 simulated nuisances). Two effects at once are predicted by first-order superposition of their
 changes from the baseline, y_a + y_b - y_0 (the library holds single effects only; the error of
-that approximation is part of what the blind suite's combined cases measure). Each impact trial
-also gets its own timing offset tau (the model curve is read at t - tau): the experiments'
-zero-time is set by first contact, which a 4,500 Hz camera places only to within a sample or so.
+that approximation is part of what the blind suite's combined cases measure). Where the library
+has a discretisation mode for the case (``refined`` runs: the baseline on a finer mesh minus the
+baseline), every model, the baseline included, adds ``a`` times it, ``a`` in ``amplitude``
+(0: the library mesh; 1: the refinement mesh; beyond 1: towards the converged solution), fitted
+on the calibration trials and carried to the held-out ones like an effect parameter: the data's
+distance from the library mesh is one property of the model, not of a specimen, and without it
+the library mesh's discretisation error is a gap that the most flexible candidate absorbs.
+
+Each impact trial also gets its own timing offset tau (the model curve is read at t - tau): the
+experiments' zero-time is set by first contact, which a 4,500 Hz camera places only to within a
+sample or so.
 
 Fit: bounded least squares (:func:`scipy.optimize.least_squares`, trf) in unit-cube
 coordinates from several seeded starts, with residuals scaled per channel (two passes: first by
@@ -26,7 +34,7 @@ from scipy.stats import qmc
 
 from cordsim.gap import stats
 from cordsim.gap.emulator import Emulator
-from cordsim.gap.space import BASELINE, Dimension
+from cordsim.gap.space import BASELINE, DISCRETISATION, REFINED, Dimension
 from cordsim.gap.trials import Trial
 
 
@@ -45,10 +53,12 @@ def model_for(name: str) -> Model:
 
 @dataclass
 class Predictor:
-    """Curves of a model on each case's grid: emulators by (effect, case key)."""
+    """Curves of a model on each case's grid: emulators by (effect, case key); ``amplitude``:
+    the bounds of the discretisation mode's amplitude (used where a ``refined`` emulator is)."""
 
     model: Model
     emulators: Mapping[tuple[str, str], Emulator]
+    amplitude: tuple[float, float]
     dims: tuple[Dimension, ...] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -57,17 +67,21 @@ class Predictor:
             if effect in (BASELINE, *self.model.effects):
                 for d in em.dims:  # nuisances have the same bounds in every emulator
                     keys.setdefault(d.key, d)
+        if any(effect == REFINED for effect, _ in self.emulators):
+            keys[DISCRETISATION] = Dimension(DISCRETISATION, *map(float, self.amplitude), False)
         self.dims = tuple(sorted(keys.values(), key=lambda d: (_is_nuisance(d), d.key)))
 
     def curve(self, case: str, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
         base = self.emulators[(BASELINE, case)]
-        if not self.model.effects:
-            return base.x, base.predict(values)
         if len(self.model.effects) == 1:
-            em = self.emulators[(self.model.effects[0], case)]
-            return em.x, em.predict(values)
-        y0 = base.predict(values)
-        y = y0 + sum(self.emulators[(e, case)].predict(values) - y0 for e in self.model.effects)
+            y = self.emulators[(self.model.effects[0], case)].predict(values)
+        else:
+            y0 = base.predict(values)
+            y = y0 + sum(self.emulators[(e, case)].predict(values) - y0
+                         for e in self.model.effects)
+        mode = self.emulators.get((REFINED, case))
+        if mode is not None:
+            y = y + values[DISCRETISATION] * mode.predict(values)
         return base.x, y
 
 
@@ -211,11 +225,13 @@ def refit_specimens(pred: Predictor, trials: Sequence[Trial], values: Mapping[st
                     tau_max: float, n_starts: int = 4, seed: int = 0
                     ) -> tuple[dict[str, dict[str, float]], dict[str, float],
                                dict[str, np.ndarray]]:
-    """Held-out trials at the calibration fit's effect parameters: per case, the nuisances
+    """Held-out trials at the calibration fit's effect parameters (and discretisation mode
+    amplitude): per case, the nuisances
     (impact velocity, friction, cross-section scale: properties of the specimens and the rig,
     not of the mechanism, and different in every experiment) and each impact trial's timing
     offset are fitted again. Returns (values per case, offsets, residuals)."""
-    fix = {k: v for k, v in values.items() if "." in k}  # effect parameters: transferred
+    fix = {k: v for k, v in values.items()  # effect parameters and the discretisation mode:
+           if "." in k or k == DISCRETISATION}  # transferred
     per_case, taus, res = {}, {}, {}
     for case in sorted({t.case.key for t in trials}):
         f = fit_model(pred, [t for t in trials if t.case.key == case], tau_max, n_starts, seed,

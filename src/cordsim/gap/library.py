@@ -6,7 +6,10 @@ indenter force vs transverse compression). For each effect (and ``none``, the ba
 the library holds a seeded Latin hypercube of runs over the effect's parameters and the simulated
 nuisances (:mod:`cordsim.gap.space`), plus a separate validation design (another seed) that the
 emulator never sees. Run names: ``<effect>__<case>__<design>_<k>`` with design ``d`` (training)
-or ``v`` (validation), e.g. ``cord_damage__impact_I__d_003``.
+or ``v`` (validation), e.g. ``cord_damage__impact_I__d_003``. With ``library.refinement`` the
+baseline's runs of a channel are repeated on a finer mesh (label ``refined``, the same points):
+their difference is the discretisation mode a fit may add (:mod:`cordsim.gap.fit`), so that the
+library mesh's discretisation error is not mistaken for an effect.
 
 :func:`run_case` runs one point through the existing scenarios (:func:`run_impact`,
 :func:`run_indentation`) with the effect applied by :func:`cordsim.gap.effects.apply`, the
@@ -76,12 +79,21 @@ def run_name(effect: str, case: Case, design: str, k: int) -> str:
 
 
 def plan(gap: Mapping[str, Any], effects: Sequence[str]) -> dict[str, dict[str, Any]]:
-    """Run name -> ``{"effect", "case", "point"}`` for every effect in ``effects`` (``none``
-    included by the caller) and case of ``gap``: ``library.n_runs`` training points per effect
-    (``library.n_baseline`` for ``none``; ``library.n_runs_by_effect`` overrides a candidate's,
-    for one whose response is harder to emulate) and ``library.n_validation`` validation
-    points."""
+    """Run name -> ``{"effect", "case", "point", "mesh"}`` for every effect in ``effects``
+    (``none`` included by the caller) and case of ``gap``: ``library.n_runs`` training points per
+    effect (``library.n_baseline`` for ``none``; ``library.n_runs_by_effect`` overrides a
+    candidate's, for one whose response is harder to emulate) and ``library.n_validation``
+    validation points, on the channel's ``library.<channel>_mesh``; with
+    ``library.refinement.<channel>_mesh``, the baseline's runs again on that mesh (``refined``)."""
     lib = gap["library"]
+    refine = dict(lib.get("refinement") or {})
+    unknown = sorted(set(refine) - {f"{ch}_mesh" for ch in CHANNELS})
+    if unknown:
+        raise ValueError(f"gap.library.refinement: unknown keys {unknown}; allowed: "
+                         f"{[f'{ch}_mesh' for ch in CHANNELS]}")
+    if refine and space.BASELINE not in effects:
+        raise ValueError("gap.library.refinement repeats the baseline's runs: the library needs "
+                         f"{space.BASELINE!r} among its effects")
     nuis = space.nuisance_bounds(gap["nuisance"])
     by_effect = dict(lib.get("n_runs_by_effect") or {})
     unknown = sorted(set(by_effect) - (set(effects) - {space.BASELINE}))
@@ -104,7 +116,16 @@ def plan(gap: Mapping[str, Any], effects: Sequence[str]) -> dict[str, dict[str, 
                 for k, row in enumerate(u):
                     runs[run_name(effect, case, design, k)] = {
                         "effect": effect, "case": case.key,
-                        "point": {**space.point(dims, row), **fixed}}
+                        "point": {**space.point(dims, row), **fixed},
+                        "mesh": lib[f"{case.channel}_mesh"]}
+    for name, run in list(runs.items()):
+        mesh = refine.get(f"{Case.from_key(run['case']).channel}_mesh")
+        if run["effect"] == space.BASELINE and mesh:
+            if mesh == run["mesh"]:
+                raise ValueError(f"gap.library.refinement: {mesh!r} is the library's own mesh; "
+                                 "give a finer one")
+            runs[space.REFINED + name.removeprefix(space.BASELINE)] = {
+                **run, "effect": space.REFINED, "mesh": mesh}
     return runs
 
 
@@ -118,6 +139,18 @@ def scaled_mesh(mesh: Mesh, scale: float) -> Mesh:
         if key in meta:
             meta[key] = meta[key] * scale
     return dataclasses.replace(mesh, nodes=nodes, meta=meta)
+
+
+#: the ``gap.library`` keys a single run reads (:func:`run_case`): the rest (sizes, seeds, meshes)
+#: choose which runs there are, not what one run computes
+RUN_SETTINGS = ("grid_step_ms", "impact_window_ms", "compression_step", "final_compression",
+                "indentation_rates")
+
+
+def run_settings(lib: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of ``gap.library`` that one run reads (a workflow job's parameters: a change
+    elsewhere in the section reruns no existing run)."""
+    return {k: lib[k] for k in RUN_SETTINGS}
 
 
 def grid(channel: str, settings: Mapping[str, Any]) -> np.ndarray:

@@ -24,7 +24,7 @@ import yaml
 from cordsim.gap import report as gap_report
 from cordsim.gap import space
 from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
-from cordsim.gap.library import cases
+from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
 from cordsim.io import read_netcdf
@@ -61,8 +61,8 @@ def nuisance(cfg: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
 
 
 def library_settings(cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """``gap.library`` with the indentation rates' mass-scaling targets."""
-    return dict(cfg["gap"]["library"])
+    """What one library or virtual run reads of ``gap.library`` (grids, mass-scaling targets)."""
+    return run_settings(cfg["gap"]["library"])
 
 
 def mesh_by_name(cfg: Mapping[str, Any], name: str, mesh_dir: str | Path | None = None) -> Mesh:

@@ -29,6 +29,11 @@ NUISANCES: dict[str, tuple[str, tuple[float, float]]] = {
 }
 #: the label of the model without any effect
 BASELINE = "none"
+#: the library label of the baseline run again on the refinement mesh (``gap.library.refinement``):
+#: its difference from the baseline is the discretisation mode (not an effect)
+REFINED = "refined"
+#: the key of the discretisation mode's amplitude in a fit (:mod:`cordsim.gap.fit`)
+DISCRETISATION = "discretisation"
 
 
 @dataclass(frozen=True)
@@ -78,11 +83,11 @@ def nuisance_bounds(section: Mapping[str, Sequence[float]]) -> dict[str, tuple[f
 
 def dimensions(effect: str, nuisance: Mapping[str, tuple[float, float]],
                channel: str) -> tuple[Dimension, ...]:
-    """Coordinates of ``effect`` (``none``: nuisances only) for a channel (``impact`` or
-    ``indentation``: the velocity is the impact's only). Degenerate nuisance bounds (low =
-    high) are fixed, not coordinates."""
+    """Coordinates of ``effect`` (``none`` and ``refined``: nuisances only) for a channel
+    (``impact`` or ``indentation``: the velocity is the impact's only). Degenerate nuisance
+    bounds (low = high) are fixed, not coordinates."""
     dims = []
-    if effect != BASELINE:
+    if effect not in (BASELINE, REFINED):
         for p in effect_by_name(effect).parameters:
             log = p.low > 0 and p.high / p.low >= 10.0
             dims.append(Dimension(f"{effect}.{p.name}", p.low, p.high, log))
