@@ -226,6 +226,8 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     gap_threshold: 0.03      # relative RMS gap below which the cause is `none`
     bic_margin: 10.0         # delta BIC a candidate needs ("very strong", Kass & Raftery 1995)
     residual_fraction: 0.35  # share of the calibration gap the winner may leave
+    emulator_margin: 1.0     # the winner removes more of the gap than this x its emulator's
+                             # leave-one-out error (0: off)
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0
@@ -246,6 +248,7 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     ratio_tolerance: 0.2     # unloading ratio within 20% of the reported 2.5
     force_tolerance: 0.1     # indentation below the split within 10% (the paper: within 1 SD)
   blind:                     # >= 16 seeded cases; effects with no values are drawn by the seed
+    threshold_sweep: [0.0025, 0.005, 0.0075, 0.01, 0.015, 0.02, 0.03, 0.05]  # post hoc table
     cases:
       - {name: b01_none, seed: 101, effects: {}}
       - {name: b02_none, seed: 102, effects: {}}

@@ -50,6 +50,9 @@ gap:
   diagnosis:
     calibration: [impact_I]
     discretisation_amplitude: [0.0, 3.0]   # 1/(1 - 1.2/1.8): the converged limit at order 1
+    gap_threshold: 0.005     # with the discretisation mode the null cases miss by 0.29-0.41%
+                             # (noise 0.28%): read off the first suite (b01-b16), checked on
+                             # config/gap_blind_fresh.yaml's (docs/gap.md, "A fifth run")
   virtual:
     impact_mesh: impact_h1.5_t0.13_quarter   # 1,880 elements: not the library's mesh
     n_trials: 1

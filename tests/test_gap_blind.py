@@ -58,3 +58,31 @@ def test_paper_gap_consistency_on_the_analytic_library():
     assert not rows["rate_extension"]["consistent"]
     assert abs(rows["rate_extension"]["unloading_ratio"] - 1.0) < 0.2
     assert np.isnan(rows["cord_damage"]["indentation_force_ratio_above_split"])
+
+
+def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds():
+    """A null case whose baseline misses by 1% (fluid_flow fits it to 0.2%) and a damage case
+    missing by 2%: at gap_threshold 0.5% the null case is a false finding, at 1.5% both are
+    right, at 3% the damage is missed. The reports' own bic_margin (10) decides too: a third
+    case, damage whose best candidate gains only 5 in BIC, is unexplained or missed, never
+    named; and a fourth, an outside effect whose best candidate does not resolve its gap, is
+    unexplained (correct) above the threshold."""
+    def report(best, before, after, delta_bic=-50.0):
+        gap = {"calibration": {"total_rel_rms": before}, "held_out": {"total_rel_rms": before}}
+        low = {"calibration": {"total_rel_rms": after}, "held_out": {"total_rel_rms": after}}
+        return {"best_candidate": best,
+                "ranking": [{"model": best, "delta_bic": delta_bic, "calibration_rel_rms": after,
+                             "resolved": True}, {"model": "none"}],
+                "shrinkage": {"before": gap, "after": low},
+                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35}}
+    unresolved = report("cord_damage", 0.02, 0.001)
+    unresolved["ranking"][0]["resolved"] = False
+    cases = [({"effects": {}}, report("fluid_flow", 0.01, 0.002)),
+             ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001)),
+             ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001, -5.0)),
+             ({"effects": {"cord_stiffness": {}}}, unresolved)]
+    df = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
+    assert list(df.correct) == [2, 3, 1]
+    assert list(df.false_findings) == [1, 0, 0]
+    assert list(df.misses) == [0, 0, 3]
+    assert list(df.wrong) == [2, 1, 3]

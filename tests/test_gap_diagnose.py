@@ -18,7 +18,7 @@ import pytest
 import xarray as xr
 
 from cordsim.gap import emulator, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
+from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library, model_error
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
 
@@ -234,3 +234,25 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     assert rep["ranking"][0]["parameters"]["cord_damage.softening"] == pytest.approx(0.4,
                                                                                      abs=0.05)
     assert rep["shrinkage"]["after"]["held_out"]["total_rel_rms"] < 0.01
+
+
+def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(ems):
+    """Damage data (softening 0.4; the baseline misses by ~28% of the peak): with cord_damage's
+    emulator checked at 1% leave-one-out error it is named; were that error 50%, the 28% it
+    removes would be within what the emulator alone could fake, so it is not resolved and
+    nothing else explains the gap: unexplained. A pair's error is the root sum of squares of
+    its effects' largest errors over the calibration cases."""
+    def checks(err):
+        return {"cord_damage/impact_I": {"loo_rms_rel": err, "rms_rel": 0.0},
+                "cord_damage/impact_II": {"loo_rms_rel": 0.9, "rms_rel": 0.0},  # held out
+                "rate_extension/impact_I": {"loo_rms_rel": None, "rms_rel": 0.02}}
+    data = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
+    rep = diagnose(data, ems, settings(), checks(0.01))
+    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    rep = diagnose(data, ems, settings(), checks(0.5))
+    assert rep["cause"] == "unexplained", rep["cause_reason"]
+    row = next(r for r in rep["ranking"] if r["model"] == "cord_damage")
+    assert row["emulator_error"] == 0.5 and not row["resolved"]
+    assert model_error("cord_damage+rate_extension", ("impact_I",), checks(0.03)) == \
+        pytest.approx(np.hypot(0.03, 0.02))
+    assert model_error("none", ("impact_I",), checks(0.03)) == 0.0

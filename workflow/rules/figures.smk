@@ -42,6 +42,8 @@ if config["gap"]["enabled"]:
             "results/tables/gap_blind.csv",
         "Gap diagnosis, blind suite confusion table (virtual)":
             "results/tables/gap_blind_confusion.csv",
+        "Gap diagnosis, blind suite outcome against gap_threshold (virtual, post hoc)":
+            "results/tables/gap_blind_thresholds.csv",
         "Gap diagnosis: the paper's reported gap, which candidates can produce it (emulated "
         "model)": "results/tables/gap_paper.csv",
         "Gap diagnosis: emulator error on fresh simulations (virtual)":

@@ -31,6 +31,7 @@ if GAP["enabled"]:
         "results/tables/gap_emulator.csv",
         "results/tables/gap_blind.csv",
         "results/tables/gap_blind_confusion.csv",
+        "results/tables/gap_blind_thresholds.csv",
         *multiext("results/figures/gap_blind", ".png", ".pdf"),
         "results/tables/gap_paper.csv",
         *(["results/gap/experimental/gap_report.json"] if GAP_USER_CURVES else []),
@@ -188,9 +189,11 @@ rule gap_blind_summary:
     output:
         table="results/tables/gap_blind.csv",
         confusion="results/tables/gap_blind_confusion.csv",
+        thresholds="results/tables/gap_blind_thresholds.csv",
         figure=multiext("results/figures/gap_blind", ".png", ".pdf"),
     params:
         cases=sorted(GAP_BLIND),
+        threshold_sweep=GAP["blind"]["threshold_sweep"],
     log:
         "results/logs/gap/blind_summary.log",
     benchmark:

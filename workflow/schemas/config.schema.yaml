@@ -432,6 +432,7 @@ properties:
           gap_threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           bic_margin: {type: number, minimum: 0}
           residual_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+          emulator_margin: {type: number, minimum: 0, maximum: 10}
           max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
           n_starts: {type: integer, minimum: 1, maximum: 100}
           seed: {type: integer, minimum: 0}
@@ -466,8 +467,12 @@ properties:
       blind:
         type: object
         additionalProperties: false
-        required: [cases]
+        required: [cases, threshold_sweep]
         properties:
+          threshold_sweep:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           cases:
             type: array
             minItems: 1

@@ -1,5 +1,6 @@
 """The blind suite scored against the withheld truths: results/tables/gap_blind.csv, its
-confusion table and results/figures/gap_blind.{png,pdf} (virtual data)."""
+confusion table, its outcome against gap_threshold and results/figures/gap_blind.{png,pdf}
+(virtual data)."""
 
 import json
 
@@ -9,14 +10,18 @@ from cordsim.gap import blind
 from cordsim.io import save_figure, script_logging, write_csv
 
 log = script_logging(snakemake.log[0])
-rows = []
+rows, pairs = [], []
 for name, rep_path, truth_path in zip(snakemake.params.cases, snakemake.input.reports,
                                       snakemake.input.truths):
     with open(rep_path) as fh, open(truth_path) as ft:
-        rows.append(blind.score_case(name, json.load(ft), json.load(fh)))
+        truth, report = json.load(ft), json.load(fh)
+    rows.append(blind.score_case(name, truth, report))
+    pairs.append((truth, report))
 df = blind.summary(rows)
 write_csv(df, snakemake.output.table)
 write_csv(blind.confusion(df).reset_index(), snakemake.output.confusion)
+write_csv(blind.threshold_sweep(pairs, snakemake.params.threshold_sweep),
+          snakemake.output.thresholds)
 fig = blind.figure(df)
 save_figure(fig, snakemake.output.figure[0])
 plt.close(fig)

@@ -7,6 +7,8 @@ opens the truth. Correct means: ``none`` for no effect, the candidate for a cand
 ``unexplained`` for an outside effect, the pair (``a+b``) for two candidates (one of the two
 is counted as ``partial``). :func:`summary` is the table results/tables/gap_blind.csv;
 :func:`confusion` and :func:`figure` the confusion table and the shrinkage on held-out trials.
+:func:`threshold_sweep` says how the outcome would change with ``gap_threshold`` (post hoc: a
+threshold read off a suite must be checked on another suite's seeds before it is trusted).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from cordsim.gap.diagnose import decide  # noqa: E402
 from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 
@@ -45,8 +48,7 @@ def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any]) -
     """One row of the suite's table."""
     cls, expected = truth_class(truth["effects"])
     cause = _pair(report["cause"])
-    outcome = "correct" if cause == expected else (
-        "partial" if cls == "combined" and cause in expected.split("+") else "wrong")
+    outcome = _outcome(cls, expected, cause)
     s = report["shrinkage"]
     row = {"case": name, "truth_class": cls, "truth": truth["label"], "expected": expected,
            "cause": cause, "best_candidate": _pair(report["best_candidate"]), "outcome": outcome,
@@ -68,6 +70,39 @@ def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any]) -
         row["true_model_delta_bic"] = top["delta_bic"]
         row["param_error_rel_range_max"] = max(errs) if errs else np.nan
     return row
+
+
+def _outcome(cls: str, expected: str, cause: str) -> str:
+    if cause == expected:
+        return "correct"
+    return "partial" if cls == "combined" and cause in expected.split("+") else "wrong"
+
+
+def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]],
+                    thresholds: Sequence[float]) -> pd.DataFrame:
+    """Per ``gap_threshold`` in ``thresholds``, the suite's outcome counts had the diagnoses used
+    it ((truth, report) pairs; each report's other thresholds kept): correct, partial, wrong,
+    ``false_findings`` (a cause other than none for no effect) and ``misses`` (none where an
+    effect is hidden). Exact: the rest of a report does not depend on the threshold."""
+    rows = []
+    for th in thresholds:
+        count = {"correct": 0, "partial": 0, "wrong": 0, "false_findings": 0, "misses": 0}
+        for truth, rep in cases:
+            cls, expected = truth_class(truth["effects"])
+            s, st = rep["shrinkage"], rep["settings"]
+            held = ((s["before"]["held_out"]["total_rel_rms"],
+                     s["after"]["held_out"]["total_rel_rms"]) if "held_out" in s["before"]
+                    else None)
+            best = next((r for r in rep["ranking"] if r["model"] == rep["best_candidate"]
+                         and r["model"] != BASELINE and r.get("resolved", True)), None)
+            cause, _ = decide(s["before"]["calibration"]["total_rel_rms"], best, held, th,
+                              st["bic_margin"], st["residual_fraction"])
+            count[_outcome(cls, expected, _pair(cause))] += 1
+            count["false_findings"] += cls == "none" and cause != BASELINE
+            count["misses"] += cls != "none" and cause == BASELINE
+        rows.append({"gap_threshold": th, **count, "n_cases": len(cases),
+                     "source": "virtual (post hoc on the blind suite's reports)"})
+    return pd.DataFrame(rows)
 
 
 def summary(rows: Sequence[Mapping[str, Any]]) -> pd.DataFrame:

@@ -10,14 +10,20 @@
   sample size, the difference to the baseline and each parameter's identifiability;
 * ``cause``: ``none`` when the baseline's calibration misfit is within ``gap_threshold``
   (relative RMS; the resolution set by noise, discretisation and emulator error); otherwise the
-  best candidate by BIC when it beats the baseline by ``bic_margin``, leaves at most
-  ``residual_fraction`` of the calibration gap (or less than ``gap_threshold``) and shrinks the
-  held-out gap; else ``unexplained`` (the best candidate is still reported, as partial);
+  best candidate by BIC among those that *resolve* the gap -- remove more of it than
+  ``emulator_margin`` times their emulator's leave-one-out error (a fit through an emulator
+  that is 3% wrong can "explain" any 2% gap) -- when it beats the baseline by ``bic_margin``,
+  leaves at most ``residual_fraction`` of the calibration gap (or less than ``gap_threshold``)
+  and shrinks the held-out gap; else ``unexplained`` (the best candidate is still reported, as
+  partial);
 * ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
   on the calibration and the held-out trials (other cases, never used in fitting the effect:
   the effect parameters are the calibration fit's; each held-out case's nuisances -- impact
   velocity, friction, cross-section, properties of its specimens -- and timing offsets are
   refitted, for the baseline and the candidate alike).
+
+Every model carries the library's discretisation mode where the library has one
+(:mod:`cordsim.gap.fit`), so the library mesh's own error is not read as a gap.
 
 The truth of a virtual experiment is never an input: only the trial files are.
 """
@@ -35,6 +41,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from cordsim.analysis import until_return
 from cordsim.gap import emulator, space, stats
 from cordsim.gap.fit import FitResult, Predictor, fit_model, model_for, refit_specimens
 from cordsim.gap.library import Case, load_runs
@@ -61,6 +68,7 @@ class DiagnosisSettings:
     gap_threshold: float = 0.03
     bic_margin: float = 10.0
     residual_fraction: float = 0.35
+    emulator_margin: float = 1.0
     max_rel_se: float = 0.25
     n_starts: int = 4
     seed: int = 0
@@ -80,6 +88,8 @@ class DiagnosisSettings:
         _check("residual_fraction", self.residual_fraction, 0 < self.residual_fraction <= 1,
                "(0, 1]")
         _check("max_rel_se", self.max_rel_se, 0 < self.max_rel_se <= 1, "(0, 1]")
+        _check("emulator_margin", self.emulator_margin, 0 <= self.emulator_margin <= 10,
+               "[0, 10]")
         _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
         amp = self.discretisation_amplitude
         _check("discretisation_amplitude", list(amp),
@@ -91,7 +101,7 @@ class DiagnosisSettings:
                     ) -> DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
-                   "seed", "discretisation_amplitude"}
+                   "seed", "discretisation_amplitude", "emulator_margin"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
         kw = {k: tuple(v) if k == "discretisation_amplitude" else v
@@ -106,10 +116,14 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
                                       dict[str, dict[str, Any]]]:
     """Emulators by (effect, case) from the library's training runs, and their validation on
     the library's validation runs (``<effect>/<case>`` -> RMS and max error, share of peak) with
-    the training runs' leave-one-out errors (``loo_rms_rel``, ``loo_max_rel``). Where the library
-    has ``refined`` runs, ``("refined", case)`` emulates the discretisation mode: refined minus
-    baseline at the baseline's own points (its errors are shares of the mode's peak)."""
+    the training runs' leave-one-out errors (``loo_rms_rel``, ``loo_max_rel``), impact runs over
+    their contact (up to the return: the trials' window). Where the library has ``refined``
+    runs, ``("refined", case)`` emulates the discretisation mode: refined minus baseline at the
+    baseline's own points (its errors are shares of the mode's peak)."""
     groups = load_runs(datasets)
+    for (effect, case, design), g in groups.items():
+        g["windows"] = ([until_return(g["x"], y)[0].size for y in g["Y"]]
+                        if Case.from_key(case).channel == "impact" else None)
     for (effect, case, design), g in list(groups.items()):
         if effect == space.REFINED:
             groups[(effect, case, design)] = _mode(g, groups.get((space.BASELINE, case, design)),
@@ -122,9 +136,9 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
         ems[(effect, case)] = emulator.fit(dims, g["x"], g["points"], g["Y"], smoothing)
         val = groups.get((effect, case, "v"))
         if val is not None:
-            v = emulator.validate(ems[(effect, case)], val["points"], val["Y"])
-            loo = (emulator.cross_validate(dims, g["x"], g["points"], g["Y"], smoothing)
-                   if len(g["points"]) >= 2 else None)
+            v = emulator.validate(ems[(effect, case)], val["points"], val["Y"], val["windows"])
+            loo = (emulator.cross_validate(dims, g["x"], g["points"], g["Y"], smoothing,
+                                           g["windows"]) if len(g["points"]) >= 2 else None)
             checks[f"{effect}/{case}"] = {
                 **asdict(v), "n_train": len(g["points"]), "kind": ems[(effect, case)].kind,
                 "loo_rms_rel": loo.rms_rel if loo else None,
@@ -159,8 +173,11 @@ def _ident(fit: FitResult) -> dict[str, Any]:
 
 
 def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulator.Emulator],
-             settings: DiagnosisSettings) -> dict[str, Any]:
-    """The report (a JSON-ready mapping) of one data set; see the module docstring."""
+             settings: DiagnosisSettings,
+             emulator_errors: Mapping[str, Mapping[str, Any]] | None = None) -> dict[str, Any]:
+    """The report (a JSON-ready mapping) of one data set; see the module docstring.
+    ``emulator_errors``: the emulators' checks (:func:`emulators_from_library`), for the
+    resolution test; without them every candidate counts as resolved."""
     cal = [t for t in trials if t.case.key in settings.calibration]
     held = [t for t in trials if t.case.key not in settings.calibration]
     _check("calibration", list(settings.calibration), bool(cal),
@@ -190,42 +207,27 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         return out
 
     base = evaluate(space.BASELINE)
+    gap_before = base["calibration"]["total_rel_rms"]
     ranking = []
     for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
+        cal_rms = gap_split(cal, f.residuals, settings.split_compression)["total_rel_rms"]
+        em_err = model_error(name, settings.calibration, emulator_errors or {})
         ranking.append({
             "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
             "delta_bic": f.bic - fits[space.BASELINE].bic,
             "parameters": {k: v for k, v in f.values.items() if "." in k},
             "nuisances": {k: v for k, v in f.values.items() if "." not in k},
-            "identifiability": _ident(f),
-            "calibration_rel_rms": gap_split(cal, f.residuals,
-                                             settings.split_compression)["total_rel_rms"]})
-    gap_before = base["calibration"]["total_rel_rms"]
-    best = next((r for r in ranking if r["model"] != space.BASELINE), None)
-    chosen = best["model"] if best else space.BASELINE
+            "identifiability": _ident(f), "calibration_rel_rms": cal_rms,
+            "emulator_error": em_err,
+            "resolved": gap_before - cal_rms > settings.emulator_margin * em_err})
+    candidates = [r for r in ranking if r["model"] != space.BASELINE]
+    best = next((r for r in candidates if r["resolved"]), None)
+    chosen = (best or (candidates[0] if candidates else {"model": space.BASELINE}))["model"]
     after = evaluate(chosen)
-    if gap_before <= settings.gap_threshold or best is None:
-        cause, reason = space.BASELINE, (f"calibration gap {gap_before:.4f} <= gap_threshold "
-                                         f"{settings.gap_threshold}")
-    else:
-        held_ok = (not held or after["held_out"]["total_rel_rms"]
-                   < base["held_out"]["total_rel_rms"])
-        small = best["calibration_rel_rms"] <= max(settings.gap_threshold,
-                                                    settings.residual_fraction * gap_before)
-        if best["delta_bic"] > -settings.bic_margin:
-            cause, reason = "unexplained", (f"best candidate {chosen}: delta BIC "
-                                            f"{best['delta_bic']:.1f} > -{settings.bic_margin}")
-        elif not small:
-            cause, reason = "unexplained", (
-                f"best candidate {chosen} leaves {best['calibration_rel_rms']:.4f} of "
-                f"{gap_before:.4f} (more than residual_fraction {settings.residual_fraction} "
-                f"and gap_threshold {settings.gap_threshold})")
-        elif not held_ok:
-            cause, reason = ("unexplained",
-                             f"best candidate {chosen} does not shrink the held-out gap")
-        else:
-            cause, reason = chosen, (f"delta BIC {best['delta_bic']:.1f}, calibration gap "
-                                     f"{gap_before:.4f} -> {best['calibration_rel_rms']:.4f}")
+    held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
+                 if held else None)
+    cause, reason = decide(gap_before, best, held_gaps, settings.gap_threshold,
+                           settings.bic_margin, settings.residual_fraction)
     shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
               "after": {k: v for k, v in after.items() if not k.startswith("_")}}
     base_fit = _with_held(fits[space.BASELINE], base)
@@ -247,6 +249,47 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         "_curves": _curves(trials, {space.BASELINE: (preds[space.BASELINE], base_fit),
                                     chosen: (preds[chosen], chosen_fit)}),
     }
+
+
+def model_error(name: str, calibration: Sequence[str],
+                checks: Mapping[str, Mapping[str, Any]]) -> float:
+    """A model's emulator error on the calibration cases (share of the peak): per effect the
+    largest leave-one-out RMS error over those cases (the validation runs' where it has no
+    leave-one-out), root-sum-squared over the model's effects (0 for the baseline and for
+    effects without checks)."""
+    total = 0.0
+    for effect in model_for(name).effects:
+        errs = [c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
+                for case in calibration if (c := checks.get(f"{effect}/{case}"))]
+        total += max(errs, default=0.0) ** 2
+    return math.sqrt(total)
+
+
+def decide(gap_before: float, best: Mapping[str, Any] | None,
+           held: tuple[float, float] | None, gap_threshold: float, bic_margin: float,
+           residual_fraction: float) -> tuple[str, str]:
+    """(cause, reason) from the baseline's calibration gap, the best resolved candidate's ranking
+    row (None: no candidate resolves the gap) and the held-out gaps (baseline, that candidate;
+    None without held-out cases): the rule of the module docstring (the thresholds are
+    :class:`DiagnosisSettings`' fields)."""
+    if gap_before <= gap_threshold:
+        return space.BASELINE, f"calibration gap {gap_before:.4f} <= gap_threshold {gap_threshold}"
+    if best is None:
+        return "unexplained", (f"calibration gap {gap_before:.4f}: no candidate removes more of it "
+                               "than its emulator's error")
+    name = best["model"]
+    if best["delta_bic"] > -bic_margin:
+        return "unexplained", (f"best candidate {name}: delta BIC {best['delta_bic']:.1f} > "
+                               f"-{bic_margin}")
+    if best["calibration_rel_rms"] > max(gap_threshold, residual_fraction * gap_before):
+        return "unexplained", (
+            f"best candidate {name} leaves {best['calibration_rel_rms']:.4f} of "
+            f"{gap_before:.4f} (more than residual_fraction {residual_fraction} and "
+            f"gap_threshold {gap_threshold})")
+    if held is not None and not held[1] < held[0]:
+        return "unexplained", f"best candidate {name} does not shrink the held-out gap"
+    return name, (f"delta BIC {best['delta_bic']:.1f}, calibration gap {gap_before:.4f} -> "
+                  f"{best['calibration_rel_rms']:.4f}")
 
 
 def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
@@ -278,4 +321,4 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "diagnose", "emulators_from_library"]
+__all__ = ["DiagnosisSettings", "decide", "diagnose", "emulators_from_library"]

@@ -10,7 +10,10 @@ linear tail) it falls back to a linear radial basis with a constant tail, which 
 interpolates the runs; with no dimension it is the mean curve. ``kind`` says which.
 
 :func:`validate` compares the emulator with runs it never saw and reports the RMS error as a share
-of the channel's peak, the number that bounds what a diagnosis through it can resolve.
+of the channel's peak, the number that bounds what a diagnosis through it can resolve. With
+``windows`` only each run's leading samples count: for an impact run, the contact up to the
+pellet's return, where the trials are (after it the pellet flies freely and a small error in
+its rebound speed grows without bound, on samples no trial has).
 :func:`cross_validate` gives the same figures from the library alone (leave one run out, refit,
 predict it): an estimate over every training point rather than a few validation runs, slightly
 pessimistic because each refit has one run fewer.
@@ -74,16 +77,19 @@ class Validation:
     per_run_rms_rel: tuple[float, ...]
 
 
-def validate(em: Emulator, points: Sequence[dict], Y: np.ndarray) -> Validation:
-    """Error of ``em`` on runs that are not in its library."""
+def validate(em: Emulator, points: Sequence[dict], Y: np.ndarray,
+             windows: Sequence[int] | None = None) -> Validation:
+    """Error of ``em`` on runs that are not in its library (over each run's first
+    ``windows[i]`` samples; all without ``windows``)."""
     Y = np.atleast_2d(np.asarray(Y, dtype=float))
-    return _errors(np.vstack([em.predict(p) for p in points]), Y)
+    return _errors(np.vstack([em.predict(p) for p in points]), Y, windows)
 
 
 def cross_validate(dims: Sequence[Dimension], x: np.ndarray, points: Sequence[dict],
-                   Y: np.ndarray, smoothing: float = 0.0) -> Validation:
+                   Y: np.ndarray, smoothing: float = 0.0,
+                   windows: Sequence[int] | None = None) -> Validation:
     """Leave-one-out error of the emulator of these runs: each run predicted by the emulator of
-    the others (at least two runs)."""
+    the others (at least two runs; ``windows`` as in :func:`validate`)."""
     Y = np.asarray(Y, dtype=float)
     if len(points) < 2:
         raise ValueError(f"cross_validate: {len(points)} run(s); need >= 2")
@@ -94,13 +100,16 @@ def cross_validate(dims: Sequence[Dimension], x: np.ndarray, points: Sequence[di
         others = [p for p, k in zip(points, keep) if k]
         pred.append(fit(dims, x, others, Y[keep], smoothing).predict(points[i]))
         keep[i] = True
-    return _errors(np.vstack(pred), Y)
+    return _errors(np.vstack(pred), Y, windows)
 
 
-def _errors(pred: np.ndarray, Y: np.ndarray) -> Validation:
-    """RMS and max error of predictions ``pred`` of curves ``Y`` (n, m), shares of peak |Y|."""
-    peak = float(np.max(np.abs(Y)))
-    err = (pred - Y) / peak
-    per = np.sqrt(np.mean(err**2, axis=1))
-    return Validation(len(Y), float(np.sqrt(np.mean(err**2))), float(np.max(np.abs(err))),
-                      tuple(map(float, per)))
+def _errors(pred: np.ndarray, Y: np.ndarray, windows: Sequence[int] | None) -> Validation:
+    """RMS and max error of predictions ``pred`` of curves ``Y`` (n, m) over each run's window,
+    shares of the windows' peak |Y|."""
+    keep = (np.ones(Y.shape, dtype=bool) if windows is None
+            else np.arange(Y.shape[1])[None, :] < np.asarray(windows)[:, None])
+    peak = float(np.max(np.abs(Y[keep])))
+    err = np.where(keep, pred - Y, 0.0) / peak
+    per = np.sqrt(np.sum(err**2, axis=1) / np.sum(keep, axis=1))
+    return Validation(len(Y), float(np.sqrt(np.sum(err**2) / np.sum(keep))),
+                      float(np.max(np.abs(err))), tuple(map(float, per)))

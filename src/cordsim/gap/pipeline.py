@@ -103,7 +103,7 @@ def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
     read) and write the report files to ``out_dir``."""
     trials = read_experiment(experiment_dir)
     ems, checks = emulators_from_library(library, nuisance_bounds, smoothing)
-    rep = diagnose(trials, ems, settings)
+    rep = diagnose(trials, ems, settings, checks)
     rep["emulator_validation"] = checks
     gap_report.write(rep, out_dir)
     return rep
