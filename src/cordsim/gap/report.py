@@ -49,15 +49,16 @@ def markdown(report: Mapping[str, Any]) -> str:
         lines.append(f"| {case} | {_f(m['cora'])} | {_f(m['iso18571'])} | "
                      f"{_f(m['peak_experiment'], 5)} | {_f(m['peak_model'], 5)} |")
     lines += ["", "## Ranking (calibration trials only; BIC with AR(1) residuals)", "",
-              "| model | k | delta BIC | calibration rel. RMS | parameters (identifiable?) |",
-              "|---|---|---|---|---|"]
+              "| model | k | delta BIC | calibration rel. RMS | emulator error | resolves the gap? "
+              "| parameters (identifiable?) |", "|---|---|---|---|---|---|---|"]
     for r in report["ranking"]:
         ident = r["identifiability"]
         pars = ", ".join(f"{k} = {v:.4g} "
                          f"({'yes' if ident.get(k, {}).get('identifiable') else 'no'})"
                          for k, v in r["parameters"].items())
         lines.append(f"| {r['model']} | {r['k']} | {r['delta_bic']:.1f} | "
-                     f"{r['calibration_rel_rms']:.4f} | {pars or '-'} |")
+                     f"{r['calibration_rel_rms']:.4f} | {r['emulator_error']:.4f} | "
+                     f"{'yes' if r['resolved'] else 'no'} | {pars or '-'} |")
     s = report["shrinkage"]
     lines += ["", f"## Shrinkage (baseline -> {s['model']})", "",
               "| trials | phase | before | after |", "|---|---|---|---|"]
