@@ -40,10 +40,11 @@ STUDY_RUNS = {"mesh": 3, "velocity": 3, "pia_ogden": 2, "pia_bare": 1, "pia_line
 # per other mesh or pia material
 STUDY_RELAX = {"mesh": 2, "velocity": 0, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
 STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_reproduction": 1}
-# The gap stage (smoke: impact pellets I and II, one candidate, two blind cases): its library and
-# virtual experiments read the cord and pia materials and the impact section, never indentation
-# (smoke has no indentation case)
-GAP = {"gap_library_run": 22, "gap_virtual": 2, "gap_emulator_check": 1, "gap_diagnose_blind": 2,
+# The gap stage (smoke: impact pellets I and II, one candidate, two blind cases): its library
+# (the baseline, the candidate, the baseline again on the refinement mesh) and virtual
+# experiments read the cord and pia materials and the impact section, never indentation (smoke
+# has no indentation case)
+GAP = {"gap_library_run": 30, "gap_virtual": 2, "gap_emulator_check": 1, "gap_diagnose_blind": 2,
        "gap_blind_summary": 1, "gap_paper": 1}
 
 
@@ -97,6 +98,12 @@ def runs(*groups, relax=True):
         (  # the indenter friction: the indentation case only
             {"indentation": {"model": {"indenter_friction": 0.2}}},
             {**INDENTATION, **REPORT},
+        ),
+        (  # the emulators' smoothing: the gap stage's fits, never a library run (a run reads
+            # only the gap.library keys of cordsim.gap.library.RUN_SETTINGS)
+            {"gap": {"library": {"smoothing": 1.0e-6}}},
+            {k: v for k, v in GAP.items() if k not in ("gap_library_run", "gap_virtual")}
+            | REPORT,
         ),
         (  # the virtual data's noise: the fits, never a simulation
             {"fitting": {"virtual": {"noise_fraction": 0.03}}},
