@@ -1,13 +1,14 @@
 # The gap stage (issue 7) at workstation scale: an overlay on config/config.yaml that runs on the
-# 2-core machine in about 1.5 hours with -j2 (docs/gap.md, "The mid-size blind suite"):
+# 2-core machine in about 1.7 hours with -j2, 215 CPU-min (docs/gap.md, "The mid-size blind suite"):
 #   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
 # Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
 # friction and cross-section fixed at their nominal values (the library varies the impact
-# velocity only), 8 library runs per candidate and case (24 for pia_failure) on a 1.8 mm mesh,
-# one virtual specimen per case on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord
-# subcycled (impact.subcycle 3; within 0.005% of the unsubcycled maximum deformation at
-# 0.8 mm). The 16 blind cases, the candidates and the decision thresholds are the full
-# configuration's.
+# velocity only), 8 library runs per candidate and case (24 for pia_failure) on a 1.8 mm mesh
+# (and the baseline's again on 1.2 mm, the discretisation mode), one virtual specimen per case
+# on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord subcycled (impact.subcycle 3;
+# within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16 blind cases, the
+# candidates and the decision rule are the full configuration's; gap_threshold is lower
+# (below), where this library's discretisation mode brings the null cases to the noise.
 meshes:
   builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
