@@ -228,6 +228,7 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     residual_fraction: 0.35  # share of the calibration gap the winner may leave
     emulator_margin: 1.0     # the winner removes more of the gap than this x its emulator's
                              # leave-one-out error (0: off)
+    pair_margin: 0.0         # delta BIC a pair needs over its best member (0: off; docs/gap.md)
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0

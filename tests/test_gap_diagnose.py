@@ -14,11 +14,16 @@ import json
 
 import numpy as np
 import pytest
-
 import xarray as xr
 
 from cordsim.gap import emulator, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library, model_error
+from cordsim.gap.diagnose import (
+    DiagnosisSettings,
+    diagnose,
+    emulators_from_library,
+    model_error,
+    parsimonious,
+)
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
 
@@ -256,3 +261,18 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     assert model_error("cord_damage+rate_extension", ("impact_I",), checks(0.03)) == \
         pytest.approx(np.hypot(0.03, 0.02))
     assert model_error("none", ("impact_I",), checks(0.03)) == 0.0
+
+
+def test_a_pair_must_beat_its_best_member_by_the_pair_margin():
+    """The pair a+b is 4 BIC units better than a alone: with pair_margin 10 a is chosen, with 0
+    (off) or 3 the pair; an unresolved member is never chosen, nor a model outside the pair."""
+    def row(model, bic, resolved=True):
+        return {"model": model, "bic": bic, "resolved": resolved}
+    rows = [row("a+b", -50.0), row("c", -48.0), row("a", -46.0), row("b", -20.0)]
+    assert parsimonious(rows[0], rows, 10.0)["model"] == "a"
+    assert parsimonious(rows[0], rows, 3.0)["model"] == "a+b"
+    assert parsimonious(rows[0], rows, 0.0)["model"] == "a+b"
+    rows[2] = row("a", -46.0, resolved=False)
+    assert parsimonious(rows[0], rows, 10.0)["model"] == "a+b"
+    assert parsimonious(rows[1], rows, 10.0)["model"] == "c"
+    assert parsimonious(None, rows, 10.0) is None

@@ -99,11 +99,12 @@ def runs(*groups, relax=True):
             {"indentation": {"model": {"indenter_friction": 0.2}}},
             {**INDENTATION, **REPORT},
         ),
-        (  # the emulators' smoothing: the gap stage's fits, never a library run (a run reads
-            # only the gap.library keys of cordsim.gap.library.RUN_SETTINGS)
+        (  # the emulators' smoothing: the gap stage's fits and the report, never a library run
+            # (a run reads only the gap.library keys of cordsim.gap.library.RUN_SETTINGS) nor the
+            # reproduction table (no gap row)
             {"gap": {"library": {"smoothing": 1.0e-6}}},
-            {k: v for k, v in GAP.items() if k not in ("gap_library_run", "gap_virtual")}
-            | REPORT,
+            {**{k: v for k, v in GAP.items() if k not in ("gap_library_run", "gap_virtual")},
+             "report": 1, "all": 1},
         ),
         (  # the virtual data's noise: the fits, never a simulation
             {"fitting": {"virtual": {"noise_fraction": 0.03}}},

@@ -433,6 +433,7 @@ properties:
           bic_margin: {type: number, minimum: 0}
           residual_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
           emulator_margin: {type: number, minimum: 0, maximum: 10}
+          pair_margin: {type: number, minimum: 0}
           max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
           n_starts: {type: integer, minimum: 1, maximum: 100}
           seed: {type: integer, minimum: 0}

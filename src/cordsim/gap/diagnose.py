@@ -12,9 +12,10 @@
   (relative RMS; the resolution set by noise, discretisation and emulator error); otherwise the
   best candidate by BIC among those that *resolve* the gap -- remove more of it than
   ``emulator_margin`` times their emulator's leave-one-out error (a fit through an emulator
-  that is 3% wrong can "explain" any 2% gap) -- when it beats the baseline by ``bic_margin``,
-  leaves at most ``residual_fraction`` of the calibration gap (or less than ``gap_threshold``)
-  and shrinks the held-out gap; else ``unexplained`` (the best candidate is still reported, as
+  that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
+  ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
+  ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
+  ``gap_threshold``) and shrinks the held-out gap; else ``unexplained`` (the best candidate is still reported, as
   partial);
 * ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
   on the calibration and the held-out trials (other cases, never used in fitting the effect:
@@ -69,6 +70,7 @@ class DiagnosisSettings:
     bic_margin: float = 10.0
     residual_fraction: float = 0.35
     emulator_margin: float = 1.0
+    pair_margin: float = 0.0
     max_rel_se: float = 0.25
     n_starts: int = 4
     seed: int = 0
@@ -90,6 +92,7 @@ class DiagnosisSettings:
         _check("max_rel_se", self.max_rel_se, 0 < self.max_rel_se <= 1, "(0, 1]")
         _check("emulator_margin", self.emulator_margin, 0 <= self.emulator_margin <= 10,
                "[0, 10]")
+        _check("pair_margin", self.pair_margin, self.pair_margin >= 0, ">= 0")
         _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
         amp = self.discretisation_amplitude
         _check("discretisation_amplitude", list(amp),
@@ -101,7 +104,7 @@ class DiagnosisSettings:
                     ) -> DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
-                   "seed", "discretisation_amplitude", "emulator_margin"}
+                   "seed", "discretisation_amplitude", "emulator_margin", "pair_margin"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
         kw = {k: tuple(v) if k == "discretisation_amplitude" else v
@@ -221,7 +224,8 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
             "emulator_error": em_err,
             "resolved": gap_before - cal_rms > settings.emulator_margin * em_err})
     candidates = [r for r in ranking if r["model"] != space.BASELINE]
-    best = next((r for r in candidates if r["resolved"]), None)
+    best = parsimonious(next((r for r in candidates if r["resolved"]), None), candidates,
+                         settings.pair_margin)
     chosen = (best or (candidates[0] if candidates else {"model": space.BASELINE}))["model"]
     after = evaluate(chosen)
     held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
@@ -249,6 +253,17 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         "_curves": _curves(trials, {space.BASELINE: (preds[space.BASELINE], base_fit),
                                     chosen: (preds[chosen], chosen_fit)}),
     }
+
+
+def parsimonious(best: Mapping[str, Any] | None, candidates: Sequence[Mapping[str, Any]],
+                  margin: float) -> Mapping[str, Any] | None:
+    """``best``, or -- when it is a pair that beats its best resolved member by less than
+    ``margin`` in BIC -- that member (0: off)."""
+    if best is None or margin <= 0 or "+" not in best["model"]:
+        return best
+    members = [r for r in candidates if r["model"] in best["model"].split("+") and r["resolved"]]
+    single = min(members, key=lambda r: r["bic"], default=None)
+    return single if single is not None and single["bic"] - best["bic"] < margin else best
 
 
 def model_error(name: str, calibration: Sequence[str],
@@ -321,4 +336,5 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "decide", "diagnose", "emulators_from_library"]
+__all__ = ["DiagnosisSettings", "decide", "diagnose", "emulators_from_library", "model_error",
+           "parsimonious"]
