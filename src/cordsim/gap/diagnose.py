@@ -15,8 +15,8 @@
   that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
   ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
   ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
-  ``gap_threshold``) and shrinks the held-out gap; else ``unexplained`` (the best candidate is still reported, as
-  partial);
+  ``gap_threshold``) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
+  still reported, as partial);
 * ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
   on the calibration and the held-out trials (other cases, never used in fitting the effect:
   the effect parameters are the calibration fit's; each held-out case's nuisances -- impact
