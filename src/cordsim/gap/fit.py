@@ -225,11 +225,11 @@ def refit_specimens(pred: Predictor, trials: Sequence[Trial], values: Mapping[st
                     tau_max: float, n_starts: int = 4, seed: int = 0
                     ) -> tuple[dict[str, dict[str, float]], dict[str, float],
                                dict[str, np.ndarray]]:
-    """Held-out trials at the calibration fit's effect parameters (and discretisation mode
-    amplitude): per case, the nuisances
-    (impact velocity, friction, cross-section scale: properties of the specimens and the rig,
-    not of the mechanism, and different in every experiment) and each impact trial's timing
-    offset are fitted again. Returns (values per case, offsets, residuals)."""
+    """Held-out trials at the calibration fit's effect parameters and discretisation-mode
+    amplitude: per case, the nuisances (impact velocity, friction, cross-section scale:
+    properties of the specimens and the rig, not of the mechanism, and different in every
+    experiment) and each impact trial's timing offset are fitted again. Returns (values per
+    case, offsets, residuals)."""
     fix = {k: v for k, v in values.items()  # effect parameters and the discretisation mode:
            if "." in k or k == DISCRETISATION}  # transferred
     per_case, taus, res = {}, {}, {}
