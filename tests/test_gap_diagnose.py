@@ -15,6 +15,7 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from scipy.interpolate import RBFInterpolator
 
 from cordsim.gap import emulator, space
 from cordsim.gap.diagnose import (
@@ -124,6 +125,47 @@ def test_leave_one_out_is_exact_on_a_linear_response_and_pessimistic_on_the_anal
         emulator.cross_validate(dims, GRID, points[:1], Y[:1])
 
 
+def test_leave_one_out_residuals_in_closed_form_equal_the_refits():
+    """Rippa's identity: the spline's leave-one-out residuals from one solve equal those of n
+    explicit refits (SciPy's RBFInterpolator on the other runs), with and without smoothing, to
+    round-off (measured 2e-15 of a residual scale of 0.6)."""
+    rng = np.random.default_rng(1)
+    U = rng.random((12, 3))
+    Y = np.column_stack([np.sin(3 * U[:, 0]) + U[:, 1] ** 2, np.exp(U[:, 2]) * U[:, 0]])
+    for smoothing in (0.0, 1e-3):
+        refits = np.array([Y[i] - RBFInterpolator(np.delete(U, i, 0), np.delete(Y, i, 0),
+                                                  kernel="thin_plate_spline", degree=1,
+                                                  smoothing=smoothing)(U[i:i + 1])[0]
+                           for i in range(len(U))])
+        assert emulator.loo_residuals(U, Y, smoothing) == pytest.approx(refits, abs=1e-12)
+
+
+def test_anisotropic_scales_follow_a_switch_along_one_parameter():
+    """A response that switches sharply along one parameter (tanh over 0.05 of the failure
+    strain's range, like pia tearing at its onset), mildly linear in two others and flat in the
+    fourth, 24 runs: the chosen scales stretch the switching dimension most and shrink the flat
+    one to the grid's end; at 300 fresh points the error is at least 3x below the isotropic
+    spline's (measured 0.062 against 0.294 of the peak), and the leave-one-out error, selection
+    repeated for every left-out run, is within a factor 1.5 of it (measured 0.055)."""
+    t = np.linspace(0.0, 1.0, 50)
+
+    def switch(u):
+        return (np.tanh((0.6 - u[:, 1]) / 0.05)[:, None] * np.sin(np.pi * t)
+                + (0.3 * u[:, 0] + 0.2 * u[:, 2])[:, None] * t)
+
+    dims = space.dimensions("pia_failure", {"velocity_m_s": (4.2, 4.8)}, "impact")
+    u, fresh = space.design(dims, 24, 5), space.design(dims, 300, 77)
+    points, fresh_points = ([space.point(dims, r) for r in v] for v in (u, fresh))
+    em = emulator.fit(dims, t, points, switch(u), anisotropic=True)
+    assert np.argmax(em.scales) == 1 and em.scales[3] == emulator.SCALE_GRID[0]
+    val = emulator.validate(em, fresh_points, switch(fresh)).rms_rel
+    loo = emulator.cross_validate(dims, t, points, switch(u), anisotropic=True).rms_rel
+    assert loo == pytest.approx(val, rel=0.5)
+    isotropic = emulator.fit(dims, t, points, switch(u))
+    assert np.all(isotropic.scales == 1.0)
+    assert 3 * val < emulator.validate(isotropic, fresh_points, switch(fresh)).rms_rel
+
+
 def test_diagnosis_finds_the_true_effect_and_its_value(ems):
     """Data from cord_damage (softening 0.4): the winner is cord_damage, the fitted softening
     within 0.05 of 0.4 (12% of its 0-0.6 range; the emulator's error sets it), the two
@@ -205,7 +247,10 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     amplitude is the extrapolation's 1 / (1 - 4/9) = 1.8 within the emulator's error (0.05;
     measured 1.802). Data with damage (softening 0.4) still give cord_damage at its value
     within 0.05 (measured 0.377; the damage runs' own mesh error is stretched with their
-    unloading, so the baseline's mode removes it only in part) and a held-out gap below 1%."""
+    unloading, so the baseline's mode removes it only in part) and a held-out gap below 1%.
+    That value leans on the isotropic emulator's own error, 9% of the peak at the point it
+    fits: with anisotropic emulators (0.4% there) the softening comes out 0.295, the stretched
+    mesh error being a shape no parameter holds (docs/gap.md, "Anisotropic emulators")."""
     coarse, fine = 0.06, 0.06 * 4 / 9
 
     def runs(effect, error, n, seed, design):

@@ -10,7 +10,7 @@ import re
 
 from cordsim.experimental import find_files
 from cordsim.gap.library import plan as gap_plan
-from cordsim.gap.library import run_settings
+from cordsim.gap.library import emulator_options, run_settings
 from cordsim.gap.space import BASELINE
 
 GAP = config["gap"]
@@ -77,7 +77,7 @@ rule gap_emulator_check:
         "results/tables/gap_emulator.csv",
     params:
         nuisance=GAP["nuisance"],
-        smoothing=GAP["library"]["smoothing"],
+        emulator=emulator_options(GAP["library"]),
     log:
         "results/logs/gap/emulator_check.log",
     benchmark:
@@ -129,7 +129,7 @@ rule gap_virtual:
 
 
 GAP_DIAGNOSIS_PARAMS = dict(diagnosis=GAP["diagnosis"], candidates=GAP["candidates"],
-                            nuisance=GAP["nuisance"], smoothing=GAP["library"]["smoothing"])
+                            nuisance=GAP["nuisance"], emulator=emulator_options(GAP["library"]))
 
 
 rule gap_diagnose_blind:
@@ -217,7 +217,7 @@ rule gap_paper:
     params:
         candidates=GAP["candidates"],
         nuisance=GAP["nuisance"],
-        smoothing=GAP["library"]["smoothing"],
+        emulator=emulator_options(GAP["library"]),
         split_compression=GAP["diagnosis"]["split_compression"],
         seed=GAP["diagnosis"]["seed"],
         **GAP["paper"],

@@ -375,7 +375,7 @@ properties:
         type: object
         additionalProperties: false
         required: [impact_mesh, indentation_mesh, n_runs, n_baseline, n_validation, seed,
-                   smoothing, grid_step_ms, impact_window_ms, compression_step,
+                   smoothing, anisotropic, grid_step_ms, impact_window_ms, compression_step,
                    final_compression, indentation_rates]
         properties:
           impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
@@ -394,6 +394,7 @@ properties:
           n_validation: {type: integer, minimum: 0, maximum: 1000}
           seed: {type: integer, minimum: 0}
           smoothing: {type: number, minimum: 0, maximum: 1}
+          anisotropic: {type: boolean}
           grid_step_ms: {type: number, exclusiveMinimum: 0, maximum: 1}
           impact_window_ms: {type: number, exclusiveMinimum: 0, maximum: 1000}
           compression_step: {type: number, exclusiveMinimum: 0, maximum: 0.1}

@@ -11,5 +11,5 @@ p = snakemake.params
 library = read_library(snakemake.input.library)
 settings = DiagnosisSettings.from_config(p.diagnosis, p.candidates)
 rep = diagnose_dir(p.experiment_dir, Path(snakemake.output.json).parent, library, settings,
-                   {k: tuple(v) for k, v in p.nuisance.items()}, p.smoothing)
+                   {k: tuple(v) for k, v in p.nuisance.items()}, p.emulator)
 log.info("cause: %s (%s)", rep["cause"], rep["cause_reason"])

@@ -15,7 +15,7 @@ log = script_logging(snakemake.log[0])
 p = snakemake.params
 nuisance = {k: tuple(v) for k, v in p.nuisance.items()}
 library = read_library(snakemake.input.library)
-ems, _ = emulators_from_library(library, nuisance, p.smoothing)
+ems, _ = emulators_from_library(library, nuisance, **p.emulator)
 rows = paper_gap.assess(ems, p.candidates, fixed_nuisances(nuisance),
                         paper_gap.targets(Path(snakemake.input.paper).parent), p.n_search,
                         p.seed, p.ratio_tolerance, p.split_compression, p.force_tolerance)

@@ -114,7 +114,8 @@ class DiagnosisSettings:
 
 
 def emulators_from_library(datasets: Mapping[str, xr.Dataset],
-                           nuisance: Mapping[str, tuple[float, float]], smoothing: float = 0.0
+                           nuisance: Mapping[str, tuple[float, float]], smoothing: float = 0.0,
+                           anisotropic: bool = False
                            ) -> tuple[dict[tuple[str, str], emulator.Emulator],
                                       dict[str, dict[str, Any]]]:
     """Emulators by (effect, case) from the library's training runs, and their validation on
@@ -136,14 +137,17 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
         if design != "d":
             continue
         dims = space.dimensions(effect, nuisance, Case.from_key(case).channel)
-        ems[(effect, case)] = emulator.fit(dims, g["x"], g["points"], g["Y"], smoothing)
+        ems[(effect, case)] = emulator.fit(dims, g["x"], g["points"], g["Y"], smoothing,
+                                           g["windows"], anisotropic)
         val = groups.get((effect, case, "v"))
         if val is not None:
             v = emulator.validate(ems[(effect, case)], val["points"], val["Y"], val["windows"])
             loo = (emulator.cross_validate(dims, g["x"], g["points"], g["Y"], smoothing,
-                                           g["windows"]) if len(g["points"]) >= 2 else None)
+                                           g["windows"], anisotropic)
+                   if len(g["points"]) >= 2 else None)
             checks[f"{effect}/{case}"] = {
                 **asdict(v), "n_train": len(g["points"]), "kind": ems[(effect, case)].kind,
+                "scales": ems[(effect, case)].scales.tolist(),
                 "loo_rms_rel": loo.rms_rel if loo else None,
                 "loo_max_rel": loo.max_rel if loo else None}
     return ems, checks

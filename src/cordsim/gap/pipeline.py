@@ -97,12 +97,13 @@ def diagnosis_settings(cfg: Mapping[str, Any]) -> DiagnosisSettings:
 
 def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
                  library: Mapping[str, xr.Dataset], settings: DiagnosisSettings,
-                 nuisance_bounds: Mapping[str, tuple[float, float]], smoothing: float
-                 ) -> dict[str, Any]:
+                 nuisance_bounds: Mapping[str, tuple[float, float]],
+                 emulator: Mapping[str, Any]) -> dict[str, Any]:
     """Diagnose the trials of ``experiment_dir`` (only its impact/ and indentation/ CSVs are
-    read) and write the report files to ``out_dir``."""
+    read) and write the report files to ``out_dir`` (``emulator``: the emulators' options,
+    :func:`cordsim.gap.library.emulator_options`)."""
     trials = read_experiment(experiment_dir)
-    ems, checks = emulators_from_library(library, nuisance_bounds, smoothing)
+    ems, checks = emulators_from_library(library, nuisance_bounds, **emulator)
     rep = diagnose(trials, ems, settings, checks)
     rep["emulator_validation"] = checks
     gap_report.write(rep, out_dir)
