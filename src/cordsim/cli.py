@@ -131,14 +131,13 @@ def _cmd_diagnose(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from cordsim.gap import pipeline
-    from cordsim.gap.library import emulator_options
     if not Path(args.experiment_dir).is_dir():
         raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
     cfg = pipeline.load_config(args.config)
     library = pipeline.load_library(args.library or pipeline.REPO / "results/gap/library")
     rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
                                 pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
-                                emulator_options(cfg["gap"]["library"]))
+                                pipeline.emulator_options(cfg["gap"]["library"]))
     print(f"cause: {rep['cause']} ({rep['cause_reason']}); report in {args.out}")
     return 0
 

@@ -10,7 +10,8 @@ import re
 
 from cordsim.experimental import find_files
 from cordsim.gap.library import plan as gap_plan
-from cordsim.gap.library import emulator_options, run_settings
+from cordsim.gap.library import run_settings
+from cordsim.gap.pipeline import emulator_options
 from cordsim.gap.space import BASELINE
 
 GAP = config["gap"]

@@ -153,12 +153,6 @@ def run_settings(lib: Mapping[str, Any]) -> dict[str, Any]:
     return {k: lib[k] for k in RUN_SETTINGS}
 
 
-def emulator_options(lib: Mapping[str, Any]) -> dict[str, Any]:
-    """The part of ``gap.library`` that fitting the emulators reads (keyword arguments of
-    :func:`cordsim.gap.diagnose.emulators_from_library`)."""
-    return {"smoothing": lib["smoothing"], "anisotropic": lib["anisotropic"]}
-
-
 def grid(channel: str, settings: Mapping[str, Any]) -> np.ndarray:
     """The channel's fixed abscissa: times 0 .. ``impact_window_ms`` every ``grid_step_ms``
     (s), or compressions 0 .. ``final_compression`` every ``compression_step``."""

@@ -65,6 +65,12 @@ def library_settings(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return run_settings(cfg["gap"]["library"])
 
 
+def emulator_options(lib: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of ``gap.library`` that fitting the emulators reads (keyword arguments of
+    :func:`cordsim.gap.diagnose.emulators_from_library`; no library run reads it)."""
+    return {"smoothing": lib["smoothing"], "anisotropic": lib["anisotropic"]}
+
+
 def mesh_by_name(cfg: Mapping[str, Any], name: str, mesh_dir: str | Path | None = None) -> Mesh:
     """Mesh ``name`` (one of ``meshes.builds``): the workflow's ``.npz`` if present, else built."""
     meshes = catalogue(cfg["meshes"])
@@ -101,7 +107,7 @@ def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
                  emulator: Mapping[str, Any]) -> dict[str, Any]:
     """Diagnose the trials of ``experiment_dir`` (only its impact/ and indentation/ CSVs are
     read) and write the report files to ``out_dir`` (``emulator``: the emulators' options,
-    :func:`cordsim.gap.library.emulator_options`)."""
+    :func:`emulator_options`)."""
     trials = read_experiment(experiment_dir)
     ems, checks = emulators_from_library(library, nuisance_bounds, **emulator)
     rep = diagnose(trials, ems, settings, checks)
