@@ -10,12 +10,12 @@ linear tail) it falls back to a linear radial basis with a constant tail, which 
 interpolates the runs; with no dimension it is the mean curve. ``kind`` says which.
 
 With ``anisotropic`` the unit cube is stretched per dimension before the spline sees it
-(``scales``: one factor per dimension, the first fixed at 1; the spline is invariant to a
-common factor; without it all are 1): an anisotropic
-spline, the radial-basis analogue of a Gaussian process's per-dimension length scales. A
-response that turns sharply along one parameter -- pia tearing switches on where the pia's peak
-strain reaches the failure strain -- is interpolated badly by an isotropic spline, which spreads
-that turn over the other dimensions. The factors are chosen on a log2 grid (1/8 .. 8) by
+(``scales``: one factor per dimension, the first fixed at 1, as the spline is invariant to a
+common factor; all 1 without it): an anisotropic spline, the radial-basis analogue of a
+Gaussian process's per-dimension length scales. A response that turns sharply along one
+parameter -- pia tearing switches on where the pia's peak strain reaches the failure strain --
+is interpolated badly by an isotropic spline, which spreads that turn over the other
+dimensions. The factors are chosen on a log2 grid (1/8 .. 8) by
 coordinate descent from the isotropic spline, minimising the runs' leave-one-out RMS error over
 their windows, which Rippa's (1999) identity gives from one solve of the spline's system; with
 fewer than d + 3 runs (a leave-one-out spline would fall back to the linear kernel) the spline
