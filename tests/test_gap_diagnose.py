@@ -18,8 +18,10 @@ import xarray as xr
 from scipy.interpolate import RBFInterpolator
 
 from cordsim.gap import emulator, space
+from cordsim.gap import report as gap_report
 from cordsim.gap.diagnose import (
     DiagnosisSettings,
+    alternatives,
     diagnose,
     emulators_from_library,
     model_error,
@@ -188,6 +190,12 @@ def test_diagnosis_finds_the_true_effect_and_its_value(ems):
     # where: the gap is in the unloading, not the loading
     phases = rep["where"]["channels"]["impact"]["phases"]
     assert phases["unloading"]["share"] > phases["loading"]["share"]
+    # rate_extension shortens the loading instead: no alternative to the named cause
+    assert rep["alternatives"] == []
+    assert "not told apart" not in gap_report.markdown(rep)
+    rep["alternatives"] = [{"model": "rate_extension", "delta_bic": 3.0, "resolved": True}]
+    assert ("not told apart from it by these data: `rate_extension` (delta BIC +3.0, resolves "
+            "the gap)") in gap_report.markdown(rep)
 
 
 def test_no_gap_gives_none(ems):
@@ -306,6 +314,19 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     assert model_error("cord_damage+rate_extension", ("impact_I",), checks(0.03)) == \
         pytest.approx(np.hypot(0.03, 0.02))
     assert model_error("none", ("impact_I",), checks(0.03)) == 0.0
+
+
+def test_alternatives_are_the_single_candidates_within_the_bic_margin():
+    """Named c (BIC -48): b within 10 (-40) and a below it (-50, unresolved) are alternatives,
+    best first, with their BIC differences; pairs, the baseline and d (-30) are not."""
+    def row(model, bic, resolved=True):
+        return {"model": model, "bic": bic, "resolved": resolved}
+    rows = [row("a", -50.0, resolved=False), row("a+c", -49.0), row("c", -48.0),
+            row("b", -40.0), row("d", -30.0), row("none", 0.0, resolved=False)]
+    alts = alternatives("c", rows, 10.0)
+    assert alts == [{"model": "a", "delta_bic": -2.0, "resolved": False},
+                    {"model": "b", "delta_bic": 8.0, "resolved": True}]
+    assert alternatives("c", rows, 5.0) == alts[:1]
 
 
 def test_a_pair_must_beat_its_best_member_by_the_pair_margin():

@@ -17,6 +17,10 @@
   ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
   ``gap_threshold``) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
   still reported, as partial);
+* ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
+  of the best candidate's (or below it), resolved or not: mechanisms these trials do not tell
+  apart from the one named (reported, not decided on; pia tearing near its onset and cord
+  damage are such a pair on an impact trajectory, docs/gap.md);
 * ``shrinkage``: the gap before (baseline) and after (best candidate), overall and per phase,
   on the calibration and the held-out trials (other cases, never used in fitting the effect:
   the effect parameters are the calibration fit's; each held-out case's nuisances -- impact
@@ -251,6 +255,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                   "noise_rel": noise_level(trials)},
         "ranking": ranking,
         "cause": cause, "cause_reason": reason, "best_candidate": chosen,
+        "alternatives": alternatives(chosen, ranking, settings.bic_margin),
         "shrinkage": shrink,
         "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
         "settings": {**asdict(settings), "tau_max_s": settings.tau_max},
@@ -268,6 +273,17 @@ def parsimonious(best: Mapping[str, Any] | None, candidates: Sequence[Mapping[st
     members = [r for r in candidates if r["model"] in best["model"].split("+") and r["resolved"]]
     single = min(members, key=lambda r: r["bic"], default=None)
     return single if single is not None and single["bic"] - best["bic"] < margin else best
+
+
+def alternatives(chosen: str, ranking: Sequence[Mapping[str, Any]], margin: float
+                 ) -> list[dict[str, Any]]:
+    """The single candidates other than ``chosen`` whose BIC is less than ``margin`` above its
+    own, best first: model, BIC difference to ``chosen`` and whether it resolves the gap."""
+    ref = next(r["bic"] for r in ranking if r["model"] == chosen)
+    return [{"model": r["model"], "delta_bic": r["bic"] - ref, "resolved": r["resolved"]}
+            for r in ranking
+            if r["model"] not in (chosen, space.BASELINE) and "+" not in r["model"]
+            and r["bic"] - ref < margin]
 
 
 def model_error(name: str, calibration: Sequence[str],
