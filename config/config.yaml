@@ -208,7 +208,7 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     seed: 20261212
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
     anisotropic: false       # per-dimension scales chosen by leave-one-out (docs/gap.md,
-                             # "Anisotropic emulators": measured, not the default)
+                             # "A sixth run": measured, not the default)
     grid_step_ms: 0.05       # the emulated trajectory's time step (20 kHz > 4,500 Hz samples)
     impact_window_ms: 24.0   # trajectory kept from first contact (impact end_time_ms 25)
     compression_step: 0.01   # the emulated indentation curve's step

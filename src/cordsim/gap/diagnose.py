@@ -356,5 +356,5 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "decide", "diagnose", "emulators_from_library", "model_error",
-           "parsimonious"]
+__all__ = ["DiagnosisSettings", "alternatives", "decide", "diagnose", "emulators_from_library",
+           "model_error", "parsimonious"]
