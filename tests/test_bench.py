@@ -18,8 +18,11 @@ def test_benchmark_reports_every_row(tmp_path):
         for key in ("kernel_ns_per_element_cycle", "kernel_cpu_ns_per_element_cycle",
                     "kinematics_cpu_ns_per_element_cycle", "cycle_cpu_ns_per_element_cycle",
                     "cycle_over_kernel", "history_precision",
-                    "bytes_per_element", "peak_rss_mb", "machine", "commit"):
+                    "bytes_per_element", "peak_rss_mb", "machine", "commit",
+                    "compulsory_bytes_per_element_cycle", "triad_bandwidth_GB_s"):
             assert key in r
+        assert r["memory_floor_ns_per_element_cycle"] == pytest.approx(
+            r["compulsory_bytes_per_element_cycle"] / r["triad_bandwidth_GB_s"], rel=1e-12)
         assert r["kinematics_cpu_ns_per_element_cycle"] > 0.0
 
 
@@ -33,6 +36,9 @@ def test_float32_histories_take_half_their_bytes_off_the_element():
     ne = engines["float64"].hexes.shape[0]
     saved = 4 * 6 * 4 * state_points("full", ne) / ne
     assert size["float64"] - size["float32"] == pytest.approx(saved, rel=1e-12)
+    # the element pass reads and writes the history once per cycle: twice the saving in traffic
+    traffic = {p: bench.compulsory_bytes(e) for p, e in engines.items()}
+    assert traffic["float64"] - traffic["float32"] == pytest.approx(2 * saved, rel=1e-12)
 
 
 def test_null_law_gives_zero_stress():

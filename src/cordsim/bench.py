@@ -4,7 +4,9 @@ requested mesh sizes and thread counts: the rows of issue 9's table (kernel, who
 kernel, bytes per element with all state, 2-thread speed-up), with peak RSS, the machine's load,
 machine and commit. Each figure is the best of ``--repeats`` timed runs. The profile split: the
 same element pass with a do-nothing law (:mod:`cordsim.materials.null`) gives the kinematics'
-CPU time, and the law's is the difference.
+CPU time, and the law's is the difference. The memory roofline: the element pass's compulsory
+traffic (:func:`compulsory_bytes`) over the machine's STREAM-triad bandwidth at the same thread
+count (:func:`triad_bandwidth`), the time below which no kernel can move its data.
 
     python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
@@ -76,6 +78,45 @@ def model_bytes_per_element(eng) -> float:
     return sum(a.nbytes for a in arrays) / eng.hexes.shape[0]
 
 
+def compulsory_bytes(eng) -> float:
+    """Bytes the element pass must move per element-cycle, a lower bound: every material state
+    array read and written; of the element outputs, the force rows three times (the old work
+    term reads them, the kernel writes them, the nodal gather reads them), the running maxima and
+    the work read and written, the rest written; the connectivity, the node-element map and the
+    nodal X, x, v read and the internal force written once per node (perfect cache reuse
+    between the elements that share a node)."""
+    out = eng.out
+    state = sum(a.nbytes for p in eng.parts for a in p.state)
+    outputs = (3 * out.force.nbytes + 2 * (out.work.nbytes + out.rate_max.nbytes
+                                           + out.strain_max.nbytes)
+               + out.dt.nbytes + out.stored.nbytes + out.hourglass.nbytes + out.status.nbytes)
+    once = (eng.hexes.nbytes + eng.indptr.nbytes + eng.rows.nbytes + eng.X.nbytes
+            + eng.x.nbytes + eng.v.nbytes + eng.f_int.nbytes
+            + sum(p.elems.nbytes for p in eng.parts))
+    return (2 * state + outputs + once) / eng.hexes.shape[0]
+
+
+@numba.njit(parallel=True, cache=True)
+def _triad(a, b, c, s):
+    for i in numba.prange(a.size):
+        a[i] = b[i] + s * c[i]
+
+
+def triad_bandwidth(threads: int, n: int = 1 << 25, repeats: int = 10) -> float:
+    """STREAM triad (a = b + s c) bandwidth in bytes per second on ``threads`` threads, 24 bytes
+    per index as STREAM counts them (the kernels' stores allocate lines alike), best of
+    ``repeats``; arrays of ``n`` doubles (256 MB each by default, far beyond the caches)."""
+    numba.set_num_threads(threads)
+    a, b, c = np.zeros(n), np.ones(n), np.full(n, 2.0)
+    _triad(a, b, c, 3.0)
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        _triad(a, b, c, 3.0)
+        best = min(best, time.perf_counter() - t0)
+    return 24.0 * n / best
+
+
 def _best_of(repeats: int, cycles: int, step) -> tuple[float, float]:
     """(wall, process CPU) seconds per cycle, each the best of ``repeats`` runs of ``cycles``:
     the minimum is the figure least disturbed by other work on the machine."""
@@ -118,12 +159,22 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
             "cycle_cpu_ns_per_element_cycle": whole_cpu / ne * 1e9,
             "cycle_over_kernel": whole / kernel,
             "bytes_per_element": model_bytes_per_element(eng),
+            "compulsory_bytes_per_element_cycle": compulsory_bytes(eng),
             "first_cycle_s_incl_compile": compile_s,
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
             "load_average_1min": os.getloadavg()[0],
             "machine": f"{platform.node()} {platform.machine()} {platform.processor() or ''} "
                        f"{os.cpu_count()} cores".strip(),
             "commit": _commit()}
+
+
+def rooflines(records: list[dict], bandwidth: dict[int, float]) -> None:
+    """Add the triad bandwidth of each record's thread count and the memory floor it sets
+    (compulsory bytes / bandwidth, ns per element-cycle)."""
+    for r in records:
+        r["triad_bandwidth_GB_s"] = bandwidth[r["threads"]] / 1e9
+        r["memory_floor_ns_per_element_cycle"] = (r["compulsory_bytes_per_element_cycle"]
+                                                  / bandwidth[r["threads"]] * 1e9)
 
 
 def speedups(records: list[dict]) -> None:
@@ -156,9 +207,11 @@ def main(argv: list[str] | None = None) -> int:
     records = [measure(ne, form, th, args.cycles, args.repeats, args.history_precision)
                for form in args.formulations for ne in args.elements for th in args.threads]
     speedups(records)
+    rooflines(records, {th: triad_bandwidth(th) for th in sorted(set(args.threads))})
     print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
           f"{'kinem. CPU':>10s} {'cycle CPU':>9s} {'cycle/kernel':>12s} {'speed-up':>8s} "
-          f"{'B/element':>9s} {'RSS MB':>7s} {'load':>5s}", file=sys.stderr)
+          f"{'B/element':>9s} {'traffic B':>9s} {'triad GB/s':>10s} {'floor ns':>8s} "
+          f"{'RSS MB':>7s} {'load':>5s}", file=sys.stderr)
     for r in records:
         print(f"{r['formulation']:11s} {r['elements']:8d} {r['threads']:3d} "
               f"{r['kernel_ns_per_element_cycle']:9.0f} "
@@ -166,12 +219,15 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['kinematics_cpu_ns_per_element_cycle']:10.0f} "
               f"{r['cycle_cpu_ns_per_element_cycle']:9.0f} {r['cycle_over_kernel']:12.2f} "
               f"{r.get('speedup_over_1_thread', math.nan):8.2f} {r['bytes_per_element']:9.0f} "
-              f"{r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}", file=sys.stderr)
+              f"{r['compulsory_bytes_per_element_cycle']:9.0f} {r['triad_bandwidth_GB_s']:10.1f} "
+              f"{r['memory_floor_ns_per_element_cycle']:8.0f} {r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}", file=sys.stderr)
     print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; QLV histories "
           f"{args.history_precision}; CPU ns = process "
           "CPU time (all threads) per element-cycle; kinem. CPU = the same with a do-nothing law "
           "(the law costs the difference); cycle CPU = the whole cycle's (less the kernel's CPU "
-          "ns: the nodal work, contact-free)", file=sys.stderr)
+          "ns: the nodal work, contact-free); traffic B = the element pass's compulsory bytes per "
+          "element-cycle, floor ns = those bytes at the STREAM-triad bandwidth (the memory "
+          "roofline)", file=sys.stderr)
     write_json(records, args.out)
     return 0
 
