@@ -61,6 +61,8 @@ meshes:
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
     - {case: impact, element_size_mm: 1.2, pia_thickness_mm: 0.13, symmetry: quarter}  # gap library
     - {case: impact, element_size_mm: 1.0, pia_thickness_mm: 0.13, symmetry: quarter}  # refinement
+    # the gap library's indentation refinement mesh (gap.library.refinement)
+    - {case: indentation, element_size_mm: 0.7, pia_thickness_mm: 0.13, symmetry: quarter}
 
 # Single-element responses and material fits (cordsim.fitting; Table 1, Figs 4-5).
 single_element:                       # the uniaxial tests of Figs 4-5 (model and virtual data)
@@ -203,8 +205,8 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     n_baseline: 12           # runs of the baseline per case (nuisances only, <= 3 dimensions)
     n_validation: 3          # fresh runs per effect and case, never in the emulator's library
     refinement:              # the baseline's runs again on a finer mesh: their difference is the
-      impact_mesh: impact_h1_t0.13_quarter  # discretisation mode every fit may add (not the
-                                            # virtual mesh; indentation: none yet)
+      impact_mesh: impact_h1_t0.13_quarter  # discretisation mode every fit may add, one per
+      indentation_mesh: indentation_h0.7_t0.13_quarter  # channel (not the virtual meshes)
     seed: 20261212
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
     anisotropic: false       # per-dimension scales chosen by leave-one-out (docs/gap.md,
@@ -234,8 +236,9 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0
-    discretisation_amplitude: [0.0, 5.0]  # the mode's amplitude: 0 the library mesh, 1 the
-                             # refinement; the converged limit at order 2 is 1/(1-(1/1.2)^2) = 3.3
+    discretisation_amplitude: [0.0, 5.0]  # each channel's mode amplitude: 0 the library mesh,
+                             # 1 the refinement; the converged limit at order 2 is 1/(1-r^-2):
+                             # impact (1.2 -> 1.0 mm) 3.3, indentation (0.8 -> 0.7 mm) 4.3
   virtual:                   # virtual experiments (labelled virtual everywhere)
     impact_mesh: impact_h0.8_t0.13_quarter          # not the library's mesh
     indentation_mesh: indentation_h0.6_t0.13_quarter

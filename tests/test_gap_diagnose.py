@@ -285,13 +285,43 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     rep = diagnose(converged, with_mode, settings())
     assert rep["cause"] == "none", rep["cause_reason"]
     base = next(r for r in rep["ranking"] if r["model"] == "none")
-    assert base["nuisances"][space.DISCRETISATION] == pytest.approx(1.8, abs=0.05)
+    assert base["nuisances"][space.discretisation_key("impact")] == pytest.approx(1.8, abs=0.05)
     damaged = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(damaged, with_mode, settings())
     assert rep["cause"] == "cord_damage", rep["cause_reason"]
     assert rep["ranking"][0]["parameters"]["cord_damage.softening"] == pytest.approx(0.4,
                                                                                      abs=0.05)
     assert rep["shrinkage"]["after"]["held_out"]["total_rel_rms"] < 0.01
+
+
+def test_each_channel_has_its_own_discretisation_amplitude():
+    """Impact and indentation have their own library and refinement meshes, so their modes
+    converge at different amplitudes (1 / (1 - r^-2): 3.3 for 1.2 -> 1.0 mm, 4.3 for 0.8 ->
+    0.7 mm): a model fits one amplitude per channel, and each scales only its own channel's
+    mode. Emulators of constant curves (baseline 1 and 10, modes 0.1 and 0.5), so every curve is
+    exact."""
+    from cordsim.gap.fit import Predictor, model_for
+
+    def constant(channel, level, n=6):
+        dims = space.dimensions("none", NUIS, channel)
+        points = [space.point(dims, u) for u in space.design(dims, n, 0)]
+        return emulator.fit(dims, GRID, points, np.full((n, GRID.size), level))
+
+    ems = {("none", "impact_I"): constant("impact", 1.0),
+           ("refined", "impact_I"): constant("impact", 0.1),
+           ("none", "indentation_r50"): constant("indentation", 10.0),
+           ("refined", "indentation_r50"): constant("indentation", 0.5)}
+    pred = Predictor(model_for("none"), ems, (0.0, 5.0))
+    keys = {d.key: (d.low, d.high) for d in pred.dims}
+    a_imp, a_ind = space.discretisation_key("impact"), space.discretisation_key("indentation")
+    assert keys[a_imp] == keys[a_ind] == (0.0, 5.0)
+    values = {**NOMINAL, a_imp: 3.3, a_ind: 4.3}
+    np.testing.assert_allclose(pred.curve("impact_I", values)[1], 1.0 + 3.3 * 0.1, rtol=1e-9)
+    np.testing.assert_allclose(pred.curve("indentation_r50", values)[1], 10.0 + 4.3 * 0.5,
+                               rtol=1e-9)
+    other = {**values, a_ind: 0.0}  # the indentation amplitude leaves the impact curve alone
+    np.testing.assert_array_equal(pred.curve("impact_I", other)[1],
+                                  pred.curve("impact_I", values)[1])
 
 
 def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(ems):

@@ -9,7 +9,10 @@ baseline), every model, the baseline included, adds ``a`` times it, ``a`` in ``a
 (0: the library mesh; 1: the refinement mesh; beyond 1: towards the converged solution), fitted
 on the calibration trials and carried to the held-out ones like an effect parameter: the data's
 distance from the library mesh is one property of the model, not of a specimen, and without it
-the library mesh's discretisation error is a gap that the most flexible candidate absorbs.
+the library mesh's discretisation error is a gap that the most flexible candidate absorbs. Each
+channel has its own ``a`` (:func:`cordsim.gap.space.discretisation_key`): impact and
+indentation have their own meshes and refinement ratios, so the converged solution lies at a
+different ``a`` in each (1 / (1 - r^-p) for ratio r and order p).
 
 Each impact trial also gets its own timing offset tau (the model curve is read at t - tau): the
 experiments' zero-time is set by first contact, which a 4,500 Hz camera places only to within a
@@ -34,7 +37,8 @@ from scipy.stats import qmc
 
 from cordsim.gap import stats
 from cordsim.gap.emulator import Emulator
-from cordsim.gap.space import BASELINE, DISCRETISATION, REFINED, Dimension
+from cordsim.gap.library import Case
+from cordsim.gap.space import BASELINE, DISCRETISATION, REFINED, Dimension, discretisation_key
 from cordsim.gap.trials import Trial
 
 
@@ -67,8 +71,10 @@ class Predictor:
             if effect in (BASELINE, *self.model.effects):
                 for d in em.dims:  # nuisances have the same bounds in every emulator
                     keys.setdefault(d.key, d)
-        if any(effect == REFINED for effect, _ in self.emulators):
-            keys[DISCRETISATION] = Dimension(DISCRETISATION, *map(float, self.amplitude), False)
+        for effect, case in self.emulators:
+            if effect == REFINED:
+                key = discretisation_key(Case.from_key(case).channel)
+                keys[key] = Dimension(key, *map(float, self.amplitude), False)
         self.dims = tuple(sorted(keys.values(), key=lambda d: (_is_nuisance(d), d.key)))
 
     def curve(self, case: str, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +87,7 @@ class Predictor:
                          for e in self.model.effects)
         mode = self.emulators.get((REFINED, case))
         if mode is not None:
-            y = y + values[DISCRETISATION] * mode.predict(values)
+            y = y + values[discretisation_key(Case.from_key(case).channel)] * mode.predict(values)
         return base.x, y
 
 
@@ -230,8 +236,8 @@ def refit_specimens(pred: Predictor, trials: Sequence[Trial], values: Mapping[st
     properties of the specimens and the rig, not of the mechanism, and different in every
     experiment) and each impact trial's timing offset are fitted again. Returns (values per
     case, offsets, residuals)."""
-    fix = {k: v for k, v in values.items()  # effect parameters and the discretisation mode:
-           if "." in k or k == DISCRETISATION}  # transferred
+    fix = {k: v for k, v in values.items()  # effect parameters and the discretisation modes:
+           if "." in k or k.startswith(DISCRETISATION)}  # transferred
     per_case, taus, res = {}, {}, {}
     for case in sorted({t.case.key for t in trials}):
         f = fit_model(pred, [t for t in trials if t.case.key == case], tau_max, n_starts, seed,
