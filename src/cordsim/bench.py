@@ -220,7 +220,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['cycle_cpu_ns_per_element_cycle']:9.0f} {r['cycle_over_kernel']:12.2f} "
               f"{r.get('speedup_over_1_thread', math.nan):8.2f} {r['bytes_per_element']:9.0f} "
               f"{r['compulsory_bytes_per_element_cycle']:9.0f} {r['triad_bandwidth_GB_s']:10.1f} "
-              f"{r['memory_floor_ns_per_element_cycle']:8.0f} {r['peak_rss_mb']:7.0f} {r['load_average_1min']:5.1f}", file=sys.stderr)
+              f"{r['memory_floor_ns_per_element_cycle']:8.0f} {r['peak_rss_mb']:7.0f} "
+              f"{r['load_average_1min']:5.1f}", file=sys.stderr)
     print(f"machine: {records[0]['machine']}; commit {records[0]['commit']}; QLV histories "
           f"{args.history_precision}; CPU ns = process "
           "CPU time (all threads) per element-cycle; kinem. CPU = the same with a do-nothing law "
