@@ -27,6 +27,7 @@ from cordsim.gap.diagnose import (
     model_error,
     parsimonious,
 )
+from cordsim.gap.fit import Predictor, discretisation_key, model_for
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
 
@@ -285,7 +286,7 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     rep = diagnose(converged, with_mode, settings())
     assert rep["cause"] == "none", rep["cause_reason"]
     base = next(r for r in rep["ranking"] if r["model"] == "none")
-    assert base["nuisances"][space.discretisation_key("impact")] == pytest.approx(1.8, abs=0.05)
+    assert base["nuisances"][discretisation_key("impact")] == pytest.approx(1.8, abs=0.05)
     damaged = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(damaged, with_mode, settings())
     assert rep["cause"] == "cord_damage", rep["cause_reason"]
@@ -300,8 +301,6 @@ def test_each_channel_has_its_own_discretisation_amplitude():
     0.7 mm): a model fits one amplitude per channel, and each scales only its own channel's
     mode. Emulators of constant curves (baseline 1 and 10, modes 0.1 and 0.5), so every curve is
     exact."""
-    from cordsim.gap.fit import Predictor, model_for
-
     def constant(channel, level, n=6):
         dims = space.dimensions("none", NUIS, channel)
         points = [space.point(dims, u) for u in space.design(dims, n, 0)]
@@ -313,7 +312,7 @@ def test_each_channel_has_its_own_discretisation_amplitude():
            ("refined", "indentation_r50"): constant("indentation", 0.5)}
     pred = Predictor(model_for("none"), ems, (0.0, 5.0))
     keys = {d.key: (d.low, d.high) for d in pred.dims}
-    a_imp, a_ind = space.discretisation_key("impact"), space.discretisation_key("indentation")
+    a_imp, a_ind = discretisation_key("impact"), discretisation_key("indentation")
     assert keys[a_imp] == keys[a_ind] == (0.0, 5.0)
     values = {**NOMINAL, a_imp: 3.3, a_ind: 4.3}
     np.testing.assert_allclose(pred.curve("impact_I", values)[1], 1.0 + 3.3 * 0.1, rtol=1e-9)

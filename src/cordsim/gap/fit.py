@@ -10,7 +10,7 @@ baseline), every model, the baseline included, adds ``a`` times it, ``a`` in ``a
 on the calibration trials and carried to the held-out ones like an effect parameter: the data's
 distance from the library mesh is one property of the model, not of a specimen, and without it
 the library mesh's discretisation error is a gap that the most flexible candidate absorbs. Each
-channel has its own ``a`` (:func:`cordsim.gap.space.discretisation_key`): impact and
+channel has its own ``a`` (:func:`discretisation_key`): impact and
 indentation have their own meshes and refinement ratios, so the converged solution lies at a
 different ``a`` in each (1 / (1 - r^-p) for ratio r and order p).
 
@@ -38,8 +38,15 @@ from scipy.stats import qmc
 from cordsim.gap import stats
 from cordsim.gap.emulator import Emulator
 from cordsim.gap.library import Case
-from cordsim.gap.space import BASELINE, DISCRETISATION, REFINED, Dimension, discretisation_key
+from cordsim.gap.space import BASELINE, DISCRETISATION, REFINED, Dimension
 from cordsim.gap.trials import Trial
+
+
+def discretisation_key(channel: str) -> str:
+    """The fit's key of a channel's discretisation-mode amplitude (``discretisation_impact``):
+    each channel has its own library and refinement meshes, so its own refinement ratio and its
+    own distance from the converged solution."""
+    return f"{DISCRETISATION}_{channel}"
 
 
 @dataclass(frozen=True)

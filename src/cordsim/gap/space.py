@@ -32,16 +32,8 @@ BASELINE = "none"
 #: the library label of the baseline run again on the refinement mesh (``gap.library.refinement``):
 #: its difference from the baseline is the discretisation mode (not an effect)
 REFINED = "refined"
-#: the prefix of the discretisation modes' amplitudes in a fit (:mod:`cordsim.gap.fit`), one per
-#: channel: :func:`discretisation_key`
+#: the key of the discretisation mode's amplitude in a fit (:mod:`cordsim.gap.fit`)
 DISCRETISATION = "discretisation"
-
-
-def discretisation_key(channel: str) -> str:
-    """The fit's key of a channel's discretisation-mode amplitude (``discretisation_impact``):
-    each channel has its own library and refinement meshes, so its own refinement ratio and its
-    own distance from the converged solution."""
-    return f"{DISCRETISATION}_{channel}"
 
 
 @dataclass(frozen=True)
