@@ -342,10 +342,10 @@ def test_keyword_rejects_missing_or_unknown_materials(built, tmp_path):
 def test_catalogue_names_every_study_mesh_once():
     section = yaml.safe_load((ROOT / "config/config.yaml").read_text())["meshes"]
     table = catalogue(section)
-    assert len(table) == len(section["builds"]) == 13
+    assert len(table) == len(section["builds"]) == 14
     assert {"impact_h0.2_t0.13_quarter", "impact_h0.8_t0_quarter", "impact_h0.8_t0.13_full",
             "impact_h1.2_t0.13_quarter", "impact_h1_t0.13_quarter",
-            "indentation_h0.45_t0.13_quarter",
+            "indentation_h0.45_t0.13_quarter", "indentation_h0.7_t0.13_quarter",
             "indentation_h0.8_t0.13_full"} <= set(table)
     entry = table["impact_h0.8_t0.27_quarter"]
     assert spec_from_config(entry.pop("case"), entry).pia_thickness == pytest.approx(0.27e-3)
