@@ -323,6 +323,36 @@ def test_each_channel_has_its_own_discretisation_amplitude():
                                   pred.curve("impact_I", values)[1])
 
 
+def test_a_model_has_only_the_parameters_its_data_can_see(ems):
+    """A library holding both channels, data of one: the model fitted to impact data has no
+    indentation amplitude, the one fitted to indentation data no impact velocity (each would be
+    a parameter that moves no residual, so unidentified and a free point of BIC's penalty). A
+    case outside the fitted ones whose channel has no amplitude is predicted on the library
+    mesh: its curve is the baseline's."""
+    def constant(channel, level, n=6):
+        dims = space.dimensions("none", NUIS, channel)
+        points = [space.point(dims, u) for u in space.design(dims, n, 0)]
+        return emulator.fit(dims, GRID, points, np.full((n, GRID.size), level))
+
+    both = {**ems, ("refined", "impact_I"): constant("impact", 0.1),
+            ("none", "indentation_r50"): constant("indentation", 10.0),
+            ("refined", "indentation_r50"): constant("indentation", 0.5)}
+    a_imp, a_ind = discretisation_key("impact"), discretisation_key("indentation")
+    impact_only = Predictor(model_for("none"), both, (0.0, 5.0), frozenset({"impact_I"}))
+    assert {d.key for d in impact_only.dims} == {*NUIS, a_imp}
+    np.testing.assert_array_equal(impact_only.curve("indentation_r50", NOMINAL)[1], 10.0)
+    indentation_only = Predictor(model_for("none"), both, (0.0, 5.0),
+                                 frozenset({"indentation_r50"}))
+    assert {d.key for d in indentation_only.dims} == {"friction", "cord_scale", a_ind}
+
+    data = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
+    rep = diagnose(data, both, settings())
+    for row in rep["ranking"]:
+        assert a_ind not in row["nuisances"] and a_ind not in row["identifiability"], row["model"]
+        assert a_imp in row["nuisances"], row["model"]
+    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+
+
 def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(ems):
     """Damage data (softening 0.4; the baseline misses by ~28% of the peak): with cord_damage's
     emulator checked at 1% leave-one-out error it is named; were that error 50%, the 28% it

@@ -200,7 +200,8 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     fits: dict[str, FitResult] = {}
     preds: dict[str, Predictor] = {}
     for name in _model_names(settings):
-        pred = Predictor(model_for(name), emulators, settings.discretisation_amplitude)
+        pred = Predictor(model_for(name), emulators, settings.discretisation_amplitude,
+                         frozenset(t.case.key for t in cal))
         preds[name] = pred
         fits[name] = fit_model(pred, cal, settings.tau_max, settings.n_starts, settings.seed,
                                max_rel_se=settings.max_rel_se)

@@ -65,21 +65,28 @@ def model_for(name: str) -> Model:
 @dataclass
 class Predictor:
     """Curves of a model on each case's grid: emulators by (effect, case key); ``amplitude``:
-    the bounds of the discretisation mode's amplitude (used where a ``refined`` emulator is)."""
+    the bounds of the discretisation mode's amplitude; ``cases``: the case keys the model is
+    fitted to (None: every case of the library). Its dimensions are those of these cases'
+    emulators only, so a library that holds more (indentation runs next to impact-only data)
+    adds no parameter the data cannot see: no impact velocity for indentation data, no
+    indentation amplitude for impact data. A case outside ``cases`` whose channel has no fitted
+    amplitude is predicted on the library mesh (a = 0)."""
 
     model: Model
     emulators: Mapping[tuple[str, str], Emulator]
     amplitude: tuple[float, float]
+    cases: frozenset[str] | None = None
     dims: tuple[Dimension, ...] = field(init=False)
 
     def __post_init__(self) -> None:
         keys: dict[str, Dimension] = {}
-        for (effect, _), em in sorted(self.emulators.items()):
+        for (effect, case), em in sorted(self.emulators.items()):
+            if self.cases is not None and case not in self.cases:
+                continue
             if effect in (BASELINE, *self.model.effects):
                 for d in em.dims:  # nuisances have the same bounds in every emulator
                     keys.setdefault(d.key, d)
-        for effect, case in self.emulators:
-            if effect == REFINED:
+            elif effect == REFINED:
                 key = discretisation_key(Case.from_key(case).channel)
                 keys[key] = Dimension(key, *map(float, self.amplitude), False)
         self.dims = tuple(sorted(keys.values(), key=lambda d: (_is_nuisance(d), d.key)))
@@ -93,8 +100,9 @@ class Predictor:
             y = y0 + sum(self.emulators[(e, case)].predict(values) - y0
                          for e in self.model.effects)
         mode = self.emulators.get((REFINED, case))
-        if mode is not None:
-            y = y + values[discretisation_key(Case.from_key(case).channel)] * mode.predict(values)
+        amplitude = discretisation_key(Case.from_key(case).channel)
+        if mode is not None and any(d.key == amplitude for d in self.dims):
+            y = y + values[amplitude] * mode.predict(values)
         return base.x, y
 
 
