@@ -7,8 +7,7 @@
 # (and the baseline's again on 1.2 mm, the discretisation mode), one virtual specimen per case
 # on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord subcycled (impact.subcycle 3;
 # within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16 blind cases, the
-# candidates and the decision rule are the full configuration's; gap_threshold is lower
-# (below), where this library's discretisation mode brings the null cases to the noise.
+# candidates and the decision rule are the full configuration's.
 meshes:
   builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
@@ -51,9 +50,6 @@ gap:
   diagnosis:
     calibration: [impact_I]
     discretisation_amplitude: [0.0, 3.0]   # 1/(1 - 1.2/1.8): the converged limit at order 1
-    gap_threshold: 0.005     # with the discretisation mode the null cases miss by 0.29-0.41%
-                             # (noise 0.28%): read off the first suite (b01-b16), checked on
-                             # config/gap_blind_fresh.yaml's (docs/gap.md, "A fifth run")
   virtual:
     impact_mesh: impact_h1.5_t0.13_quarter   # 1,880 elements: not the library's mesh
     n_trials: 1

@@ -74,7 +74,8 @@ def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds()
                 "ranking": [{"model": best, "delta_bic": delta_bic, "calibration_rel_rms": after,
                              "resolved": True}, {"model": "none"}],
                 "shrinkage": {"before": gap, "after": low},
-                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35}}
+                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35},
+                "threshold": {"noise_multiple": 0.0, "noise_floor": 0.004}}
     unresolved = report("cord_damage", 0.02, 0.001)
     unresolved["ranking"][0]["resolved"] = False
     cases = [({"effects": {}}, report("fluid_flow", 0.01, 0.002)),
@@ -86,3 +87,10 @@ def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds()
     assert list(df.false_findings) == [1, 0, 0]
     assert list(df.misses) == [0, 0, 3]
     assert list(df.wrong) == [2, 1, 3]
+    for _, rep in cases:  # twice a 0.4% noise floor: 0.8%, above the lowest threshold only
+        rep["threshold"]["noise_multiple"] = 2.0
+    noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
+    assert list(noisy.correct) == [2, 3]  # 0.8% still below the null case's 1%
+    cases[0][1]["threshold"]["noise_floor"] = 0.006  # 1.2%: the null case's 1% is noise
+    noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
+    assert list(noisy.correct) == [3, 3] and list(noisy.false_findings) == [0, 0]

@@ -431,6 +431,7 @@ properties:
           timing_offset_max_ms: {type: number, minimum: 0, maximum: 5}
           split_compression: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           gap_threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          noise_multiple: {type: number, minimum: 0, maximum: 10}
           bic_margin: {type: number, minimum: 0}
           residual_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
           emulator_margin: {type: number, minimum: 0, maximum: 10}

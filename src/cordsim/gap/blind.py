@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from cordsim.gap.diagnose import decide  # noqa: E402
+from cordsim.gap.diagnose import applied_threshold, decide  # noqa: E402
 from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 
@@ -81,7 +81,8 @@ def _outcome(cls: str, expected: str, cause: str) -> str:
 def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]],
                     thresholds: Sequence[float]) -> pd.DataFrame:
     """Per ``gap_threshold`` in ``thresholds``, the suite's outcome counts had the diagnoses used
-    it ((truth, report) pairs; each report's other thresholds kept): correct, partial, wrong,
+    it ((truth, report) pairs; each report's other thresholds kept, its noise floor times
+    ``noise_multiple`` included): correct, partial, wrong,
     ``false_findings`` (a cause other than none for no effect) and ``misses`` (none where an
     effect is hidden). Exact: the rest of a report does not depend on the threshold."""
     rows = []
@@ -95,7 +96,9 @@ def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]]
                     else None)
             best = next((r for r in rep["ranking"] if r["model"] == rep["best_candidate"]
                          and r["model"] != BASELINE and r.get("resolved", True)), None)
-            cause, _ = decide(s["before"]["calibration"]["total_rel_rms"], best, held, th,
+            t = rep["threshold"]
+            cause, _ = decide(s["before"]["calibration"]["total_rel_rms"], best, held,
+                              applied_threshold(th, t["noise_multiple"], t["noise_floor"]),
                               st["bic_margin"], st["residual_fraction"])
             count[_outcome(cls, expected, _pair(cause))] += 1
             count["false_findings"] += cls == "none" and cause != BASELINE

@@ -8,14 +8,17 @@
 * ``ranking``: the baseline, every candidate (and, with ``pairs``, every pair of candidates)
   fitted on the calibration trials only: fitted values, BIC with AR(1) residuals and effective
   sample size, the difference to the baseline and each parameter's identifiability;
-* ``cause``: ``none`` when the baseline's calibration misfit is within ``gap_threshold``
-  (relative RMS; the resolution set by noise, discretisation and emulator error); otherwise the
+* ``cause``: ``none`` when the baseline's calibration misfit is within the threshold: the larger
+  of ``gap_threshold`` (relative RMS; the resolution set by noise, discretisation and emulator
+  error) and ``noise_multiple`` times the data's own noise floor (:func:`noise_floor`: a model
+  cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
+  as a gap by their noise alone); otherwise the
   best candidate by BIC among those that *resolve* the gap -- remove more of it than
   ``emulator_margin`` times their emulator's leave-one-out error (a fit through an emulator
   that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
   ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
   ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
-  ``gap_threshold``) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
+  the threshold) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
   still reported, as partial);
 * ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
   of the best candidate's (or below it), resolved or not: mechanisms these trials do not tell
@@ -71,6 +74,7 @@ class DiagnosisSettings:
     tau_max: float = 0.5e-3
     split_compression: float = 0.6
     gap_threshold: float = 0.03
+    noise_multiple: float = 0.0
     bic_margin: float = 10.0
     residual_fraction: float = 0.35
     emulator_margin: float = 1.0
@@ -90,6 +94,7 @@ class DiagnosisSettings:
         _check("split_compression", self.split_compression, 0 < self.split_compression < 1,
                "(0, 1)")
         _check("gap_threshold", self.gap_threshold, 0 < self.gap_threshold < 1, "(0, 1)")
+        _check("noise_multiple", self.noise_multiple, 0 <= self.noise_multiple <= 10, "[0, 10]")
         _check("bic_margin", self.bic_margin, self.bic_margin >= 0, ">= 0")
         _check("residual_fraction", self.residual_fraction, 0 < self.residual_fraction <= 1,
                "(0, 1]")
@@ -108,7 +113,8 @@ class DiagnosisSettings:
                     ) -> DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
-                   "seed", "discretisation_amplitude", "emulator_margin", "pair_margin"}
+                   "seed", "discretisation_amplitude", "emulator_margin", "pair_margin",
+                   "noise_multiple"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
         kw = {k: tuple(v) if k == "discretisation_amplitude" else v
@@ -239,7 +245,9 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     after = evaluate(chosen)
     held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
                  if held else None)
-    cause, reason = decide(gap_before, best, held_gaps, settings.gap_threshold,
+    floor = noise_floor(cal, fits[space.BASELINE].residuals)
+    threshold = applied_threshold(settings.gap_threshold, settings.noise_multiple, floor)
+    cause, reason = decide(gap_before, best, held_gaps, threshold,
                            settings.bic_margin, settings.residual_fraction)
     shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
               "after": {k: v for k, v in after.items() if not k.startswith("_")}}
@@ -256,6 +264,8 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                   "noise_rel": noise_level(trials)},
         "ranking": ranking,
         "cause": cause, "cause_reason": reason, "best_candidate": chosen,
+        "threshold": {"gap_threshold": settings.gap_threshold, "noise_floor": floor,
+                      "noise_multiple": settings.noise_multiple, "applied": threshold},
         "alternatives": alternatives(chosen, ranking, settings.bic_margin),
         "shrinkage": shrink,
         "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
@@ -309,7 +319,7 @@ def decide(gap_before: float, best: Mapping[str, Any] | None,
     None without held-out cases): the rule of the module docstring (the thresholds are
     :class:`DiagnosisSettings`' fields)."""
     if gap_before <= gap_threshold:
-        return space.BASELINE, f"calibration gap {gap_before:.4f} <= gap_threshold {gap_threshold}"
+        return space.BASELINE, f"calibration gap {gap_before:.4f} <= threshold {gap_threshold:.4f}"
     if best is None:
         return "unexplained", (f"calibration gap {gap_before:.4f}: no candidate removes more of it "
                                "than its emulator's error")
@@ -321,7 +331,7 @@ def decide(gap_before: float, best: Mapping[str, Any] | None,
         return "unexplained", (
             f"best candidate {name} leaves {best['calibration_rel_rms']:.4f} of "
             f"{gap_before:.4f} (more than residual_fraction {residual_fraction} and "
-            f"gap_threshold {gap_threshold})")
+            f"threshold {gap_threshold:.4f})")
     if held is not None and not held[1] < held[0]:
         return "unexplained", f"best candidate {name} does not shrink the held-out gap"
     return name, (f"delta BIC {best['delta_bic']:.1f}, calibration gap {gap_before:.4f} -> "
@@ -338,6 +348,21 @@ def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
         peak = max(float(np.max(np.abs(t.y))) for t in group)
         out[ch] = float(np.mean([stats.noise_sd(t.y) for t in group])) / peak
     return out
+
+
+def noise_floor(trials: Sequence[Trial], res: Mapping[str, np.ndarray]) -> float:
+    """The relative RMS misfit that the noise alone leaves: each channel's :func:`noise_level`
+    pooled by its number of residual samples (``res``: per trial), as ``total_rel_rms`` pools
+    the misfit."""
+    level = noise_level(trials)
+    n = {ch: sum(res[t.name].size for t in trials if t.case.channel == ch) for ch in level}
+    return float(np.sqrt(sum(n[ch] * level[ch] ** 2 for ch in level) / max(sum(n.values()), 1)))
+
+
+def applied_threshold(gap_threshold: float, noise_multiple: float, floor: float) -> float:
+    """The gap below which the cause is ``none``: ``gap_threshold``, or ``noise_multiple``
+    times the data's noise floor where that is larger."""
+    return max(gap_threshold, noise_multiple * floor)
 
 
 def _with_held(fit: FitResult, ev: Mapping[str, Any]) -> FitResult:
@@ -357,5 +382,5 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "alternatives", "decide", "diagnose", "emulators_from_library",
-           "model_error", "parsimonious"]
+__all__ = ["DiagnosisSettings", "alternatives", "applied_threshold", "decide", "diagnose",
+           "emulators_from_library", "model_error", "noise_floor", "parsimonious"]

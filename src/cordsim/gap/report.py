@@ -49,7 +49,11 @@ def markdown(report: Mapping[str, Any]) -> str:
         for ph, v in c["phases"].items():
             lines.append(f"| {ch} | {ph} | {v['share']:.3f} | {v['rel_rms']:.4f} |")
     noise = ", ".join(f"{ch} {v:.4f}" for ch, v in report["where"]["noise_rel"].items())
-    lines += ["", f"Measurement noise estimated from the data (sd / peak): {noise}.", "",
+    th = report["threshold"]
+    lines += ["", f"Measurement noise estimated from the data (sd / peak): {noise}; pooled over "
+              f"the calibration trials {th['noise_floor']:.4f}. Gap threshold applied "
+              f"{th['applied']:.4f} (gap_threshold {th['gap_threshold']}, noise_multiple "
+              f"{th['noise_multiple']} x the pooled noise).", "",
               "| case | CORA | ISO 18571 | peak exp. | peak model |", "|---|---|---|---|---|"]
     for case, m in report["where"]["cases"].items():
         lines.append(f"| {case} | {_f(m['cora'])} | {_f(m['iso18571'])} | "
