@@ -358,9 +358,9 @@ def test_noisy_data_need_a_gap_above_their_own_noise(ems):
     """Baseline data with 100 um noise (1.6% of the ~6 mm peak, ten times the suites'): the
     baseline misses by the noise itself, above a 0.5% gap_threshold, so the noise would be
     read as a gap; with noise_multiple 2 the threshold is twice the noise floor estimated from
-    the data and the cause is none. The estimate from the 40 calibration samples scatters: over
-    200 seeds its ratio to the true noise is 1.03 +- 0.27 (0.43-1.97), so it is checked to
-    within 50% (about two standard deviations); this seed's is 1.13."""
+    the data and the cause is none. The estimate from the 76 samples of the four trials
+    scatters: over 200 seeds its ratio to the true noise is 1.05 +- 0.19 (0.63-1.56), so it is
+    checked to within 40% (about two standard deviations); this seed's is 1.14."""
     data = trials_from(NOMINAL, np.random.default_rng(4), noise=100e-6)
     cal = [t for t in data if t.case.key == "impact_I"]
     true_rel = 100e-6 / max(float(np.max(np.abs(t.y))) for t in cal)
@@ -368,7 +368,7 @@ def test_noisy_data_need_a_gap_above_their_own_noise(ems):
     rep = diagnose(data, ems, strict)
     assert rep["shrinkage"]["before"]["calibration"]["total_rel_rms"] > 0.01
     assert rep["cause"] != "none"
-    assert rep["threshold"]["noise_floor"] == pytest.approx(true_rel, rel=0.5)
+    assert rep["threshold"]["noise_floor"] == pytest.approx(true_rel, rel=0.4)
     rep = diagnose(data, ems, dataclasses.replace(strict, noise_multiple=2.0))
     assert rep["threshold"]["applied"] == pytest.approx(2.0 * rep["threshold"]["noise_floor"])
     assert rep["cause"] == "none", rep["cause_reason"]

@@ -245,7 +245,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     after = evaluate(chosen)
     held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
                  if held else None)
-    floor = noise_floor(cal, fits[space.BASELINE].residuals)
+    floor = noise_floor(trials, cal, fits[space.BASELINE].residuals)
     threshold = applied_threshold(settings.gap_threshold, settings.noise_multiple, floor)
     cause, reason = decide(gap_before, best, held_gaps, threshold,
                            settings.bic_margin, settings.residual_fraction)
@@ -350,12 +350,17 @@ def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
     return out
 
 
-def noise_floor(trials: Sequence[Trial], res: Mapping[str, np.ndarray]) -> float:
-    """The relative RMS misfit that the noise alone leaves: each channel's :func:`noise_level`
-    pooled by its number of residual samples (``res``: per trial), as ``total_rel_rms`` pools
-    the misfit."""
-    level = noise_level(trials)
-    n = {ch: sum(res[t.name].size for t in trials if t.case.channel == ch) for ch in level}
+def noise_floor(trials: Sequence[Trial], cal: Sequence[Trial], res: Mapping[str, np.ndarray]
+                ) -> float:
+    """The calibration gap that the noise alone leaves: per channel of the calibration trials
+    ``cal``, the noise sd estimated from all ``trials`` of it (a property of the measurement,
+    not of the fit: more samples, less scatter; from ~40 samples it scatters by ~25%) over the calibration trials' peak, pooled by the residual samples ``res`` as
+    ``total_rel_rms`` pools the misfit."""
+    level, n = {}, {}
+    for ch in sorted({t.case.channel for t in cal}):
+        sd = float(np.mean([stats.noise_sd(t.y) for t in trials if t.case.channel == ch]))
+        level[ch] = sd / max(float(np.max(np.abs(t.y))) for t in cal if t.case.channel == ch)
+        n[ch] = sum(res[t.name].size for t in cal if t.case.channel == ch)
     return float(np.sqrt(sum(n[ch] * level[ch] ** 2 for ch in level) / max(sum(n.values()), 1)))
 
 
