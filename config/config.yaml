@@ -229,9 +229,9 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     split_compression: 0.6   # indentation phases below / above (paper: diverges above 60%)
     gap_threshold: 0.005     # relative RMS gap below which the cause is `none`: with the
                              # discretisation mode the mid-size suite's null cases miss by
-                             # 0.27-0.55% (noise 0.18-0.33%; docs/gap.md, "A fifth run")
-    noise_multiple: 2.0      # ... or this x the data's own noise floor, where larger (null
-                             # cases: 0.83-1.98 x; docs/gap.md, "An eighth run")
+                             # 0.27-0.55% (docs/gap.md, "A fifth run")
+    noise_multiple: 2.0      # ... or this x the data's own noise floor, where larger (the 12
+                             # null cases: 0.75-1.73 x theirs; docs/gap.md, "An eighth run")
     bic_margin: 10.0         # delta BIC a candidate needs ("very strong", Kass & Raftery 1995)
     residual_fraction: 0.35  # share of the calibration gap the winner may leave
     emulator_margin: 1.0     # the winner removes more of the gap than this x its emulator's
