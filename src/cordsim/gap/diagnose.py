@@ -354,8 +354,9 @@ def noise_floor(trials: Sequence[Trial], cal: Sequence[Trial], res: Mapping[str,
                 ) -> float:
     """The calibration gap that the noise alone leaves: per channel of the calibration trials
     ``cal``, the noise sd estimated from all ``trials`` of it (a property of the measurement,
-    not of the fit: more samples, less scatter; from ~40 samples it scatters by ~25%) over the calibration trials' peak, pooled by the residual samples ``res`` as
-    ``total_rel_rms`` pools the misfit."""
+    not of the fit: more samples, less scatter; from ~40 samples it scatters by ~25%) over the
+    calibration trials' peak, pooled by the residual samples ``res`` as ``total_rel_rms``
+    pools the misfit."""
     level, n = {}, {}
     for ch in sorted({t.case.channel for t in cal}):
         sd = float(np.mean([stats.noise_sd(t.y) for t in trials if t.case.channel == ch]))
