@@ -50,8 +50,9 @@ def markdown(report: Mapping[str, Any]) -> str:
             lines.append(f"| {ch} | {ph} | {v['share']:.3f} | {v['rel_rms']:.4f} |")
     noise = ", ".join(f"{ch} {v:.4f}" for ch, v in report["where"]["noise_rel"].items())
     th = report["threshold"]
-    lines += ["", f"Measurement noise estimated from the data (sd / peak): {noise}; pooled over "
-              f"the calibration trials {th['noise_floor']:.4f}. Gap threshold applied "
+    lines += ["", f"Measurement noise estimated from the data (sd / peak): {noise}; the noise "
+              f"floor of the calibration channels (over their peak) {th['noise_floor']:.4f}. "
+              f"Gap threshold applied "
               f"{th['applied']:.4f} (gap_threshold {th['gap_threshold']}, noise_multiple "
               f"{th['noise_multiple']} x the pooled noise).", "",
               "| case | CORA | ISO 18571 | peak exp. | peak model |", "|---|---|---|---|---|"]
