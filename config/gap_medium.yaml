@@ -9,11 +9,13 @@
 # within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16 blind cases, the
 # candidates and the decision rule are the full configuration's.
 meshes:
-  builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes
+  builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes (0.7 mm
+                             # indentation: config/gap_indentation.yaml's virtual mesh)
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 0.6, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 0.45, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: full}
+    - {case: indentation, element_size_mm: 0.7, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: impact, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: impact, element_size_mm: 0.4, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: impact, element_size_mm: 0.2, pia_thickness_mm: 0.13, symmetry: quarter}
