@@ -379,10 +379,13 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     emulator checked at 1% leave-one-out error it is named; were that error 50%, the 28% it
     removes would be within what the emulator alone could fake, so it is not resolved and
     nothing else explains the gap: unexplained. A pair's error is the root sum of squares of
-    its effects' largest errors over the calibration cases."""
+    its effects' errors; over two calibration cases each effect's is pooled by their residual
+    samples, as the gap is: 3% on 30 samples and 1% on 70 give sqrt(0.3 x 9 + 0.7 x 1) % =
+    1.84%, not the larger 3%."""
     def checks(err):
         return {"cord_damage/impact_I": {"loo_rms_rel": err, "rms_rel": 0.0},
                 "cord_damage/impact_II": {"loo_rms_rel": 0.9, "rms_rel": 0.0},  # held out
+                "cord_damage/indentation_r50": {"loo_rms_rel": 0.01, "rms_rel": 0.0},
                 "rate_extension/impact_I": {"loo_rms_rel": None, "rms_rel": 0.02}}
     data = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(data, ems, settings(), checks(0.01))
@@ -391,9 +394,11 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     assert rep["cause"] == "unexplained", rep["cause_reason"]
     row = next(r for r in rep["ranking"] if r["model"] == "cord_damage")
     assert row["emulator_error"] == 0.5 and not row["resolved"]
-    assert model_error("cord_damage+rate_extension", ("impact_I",), checks(0.03)) == \
+    assert model_error("cord_damage+rate_extension", {"impact_I": 30}, checks(0.03)) == \
         pytest.approx(np.hypot(0.03, 0.02))
-    assert model_error("none", ("impact_I",), checks(0.03)) == 0.0
+    assert model_error("none", {"impact_I": 30}, checks(0.03)) == 0.0
+    assert model_error("cord_damage", {"impact_I": 30, "indentation_r50": 70}, checks(0.03)) == \
+        pytest.approx(0.01844, abs=1e-5)
 
 
 def test_alternatives_are_the_single_candidates_within_the_bic_margin():

@@ -9,6 +9,18 @@ from snakemake_dry_run import parse_job_stats
 
 pytestmark = pytest.mark.workflow
 
+GAP_RULES = ("gap_library_run", "gap_virtual", "gap_diagnose_blind", "gap_blind_summary")
+
+
+def planned_gap_jobs(smoke_dir, overlays):
+    """Jobs per gap rule of the dry run of the blind summary with these config overlays."""
+    out = subprocess.run(["snakemake", "-n", "--configfile", *overlays,
+                          "--", "results/tables/gap_blind.csv"],
+                         cwd=smoke_dir, capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    jobs = parse_job_stats(out.stdout + out.stderr)
+    return {rule: jobs.get(rule) for rule in GAP_RULES}
+
 
 @pytest.mark.parametrize("extra", [[], ["config/gap_blind_fresh.yaml"],
                                    ["config/gap_blind_third.yaml", "config/gap_anisotropic.yaml",
@@ -20,12 +32,16 @@ def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir, extra):
     validation runs, and the baseline's 5 again on the refinement mesh; the same with the other
     three blind suites' seeds, the anisotropic emulators and the pair margin, which share its
     library."""
-    out = subprocess.run(["snakemake", "-n", "--configfile", "config/gap_medium.yaml", *extra,
-                          "--", "results/tables/gap_blind.csv"],
-                         cwd=smoke_dir, capture_output=True, text=True)
-    assert out.returncode == 0, out.stdout + out.stderr
-    jobs = parse_job_stats(out.stdout + out.stderr)
-    gap = {rule: jobs.get(rule) for rule in ("gap_library_run", "gap_virtual",
-                                             "gap_diagnose_blind", "gap_blind_summary")}
-    assert gap == {"gap_library_run": 124, "gap_virtual": 16, "gap_diagnose_blind": 16,
-                   "gap_blind_summary": 1}
+    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml", *extra]) == {
+        "gap_library_run": 124, "gap_virtual": 16, "gap_diagnose_blind": 16,
+        "gap_blind_summary": 1}
+
+
+def test_indentation_overlay_adds_the_indentation_library_to_the_mid_size_suite(smoke_dir):
+    """config/gap_indentation.yaml on gap_medium.yaml: the impact library's 124 runs and, for the
+    one indentation rate, 4 baseline, 3 candidates x 8, pia_failure 24 and 5 validation runs and
+    the baseline's 5 again on the refinement mesh (62 more); 16 virtual jobs and diagnoses."""
+    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml",
+                                        "config/gap_indentation.yaml"]) == {
+        "gap_library_run": 186, "gap_virtual": 16, "gap_diagnose_blind": 16,
+        "gap_blind_summary": 1}

@@ -14,7 +14,8 @@
   cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
   as a gap by their noise alone); otherwise the
   best candidate by BIC among those that *resolve* the gap -- remove more of it than
-  ``emulator_margin`` times their emulator's leave-one-out error (a fit through an emulator
+  ``emulator_margin`` times their emulator's leave-one-out error, pooled over the calibration
+  cases as the gap is (:func:`model_error`; a fit through an emulator
   that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
   ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
   ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
@@ -226,10 +227,12 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
 
     base = evaluate(space.BASELINE)
     gap_before = base["calibration"]["total_rel_rms"]
+    samples = {c: sum(fits[space.BASELINE].residuals[t.name].size for t in cal
+                      if t.case.key == c) for c in settings.calibration}
     ranking = []
     for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
         cal_rms = gap_split(cal, f.residuals, settings.split_compression)["total_rel_rms"]
-        em_err = model_error(name, settings.calibration, emulator_errors or {})
+        em_err = model_error(name, samples, emulator_errors or {})
         ranking.append({
             "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
             "delta_bic": f.bic - fits[space.BASELINE].bic,
@@ -297,17 +300,21 @@ def alternatives(chosen: str, ranking: Sequence[Mapping[str, Any]], margin: floa
             and r["bic"] - ref < margin]
 
 
-def model_error(name: str, calibration: Sequence[str],
+def model_error(name: str, samples: Mapping[str, int],
                 checks: Mapping[str, Mapping[str, Any]]) -> float:
-    """A model's emulator error on the calibration cases (share of the peak): per effect the
-    largest leave-one-out RMS error over those cases (the validation runs' where it has no
-    leave-one-out), root-sum-squared over the model's effects (0 for the baseline and for
-    effects without checks)."""
+    """A model's emulator error on the calibration cases (share of the peak), on the scale of
+    the calibration gap it is compared with: per effect the leave-one-out RMS error of each
+    calibration case (the validation runs' where it has no leave-one-out) pooled by the case's
+    residual samples ``samples`` (case -> count), as ``total_rel_rms`` pools the misfit (an
+    emulator error in one channel can fake only its share of a gap pooled over two), then
+    root-sum-squared over the model's effects (0 for the baseline and for effects without
+    checks)."""
     total = 0.0
     for effect in model_for(name).effects:
-        errs = [c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
-                for case in calibration if (c := checks.get(f"{effect}/{case}"))]
-        total += max(errs, default=0.0) ** 2
+        errs = {case: c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
+                for case in samples if (c := checks.get(f"{effect}/{case}"))}
+        n = sum(samples[case] for case in errs)
+        total += sum(samples[case] * e ** 2 for case, e in errs.items()) / n if n else 0.0
     return math.sqrt(total)
 
 
