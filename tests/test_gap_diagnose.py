@@ -23,6 +23,7 @@ from cordsim.gap import report as gap_report
 from cordsim.gap.diagnose import (
     DiagnosisSettings,
     alternatives,
+    case_weights,
     diagnose,
     emulators_from_library,
     model_error,
@@ -31,6 +32,7 @@ from cordsim.gap.diagnose import (
 from cordsim.gap.fit import Predictor, discretisation_key, model_for
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
+from cordsim.gap.where import gap_split
 
 NUIS = {"friction": (0.05, 0.15), "velocity_m_s": (4.2, 4.8), "cord_scale": (0.95, 1.05)}
 GRID = np.arange(0.0, 9e-3 + 1e-9, 0.05e-3)
@@ -379,9 +381,9 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     emulator checked at 1% leave-one-out error it is named; were that error 50%, the 28% it
     removes would be within what the emulator alone could fake, so it is not resolved and
     nothing else explains the gap: unexplained. A pair's error is the root sum of squares of
-    its effects' errors; over two calibration cases each effect's is pooled by their residual
-    samples, as the gap is: 3% on 30 samples and 1% on 70 give sqrt(0.3 x 9 + 0.7 x 1) % =
-    1.84%, not the larger 3%."""
+    its effects' errors; over two calibration channels each effect's is weighted as the gap
+    weights them, half each: 3% and 1% give sqrt(0.5 x 9 + 0.5 x 1) % = 2.24%, not the larger
+    3%."""
     def checks(err):
         return {"cord_damage/impact_I": {"loo_rms_rel": err, "rms_rel": 0.0},
                 "cord_damage/impact_II": {"loo_rms_rel": 0.9, "rms_rel": 0.0},  # held out
@@ -394,11 +396,39 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
     assert rep["cause"] == "unexplained", rep["cause_reason"]
     row = next(r for r in rep["ranking"] if r["model"] == "cord_damage")
     assert row["emulator_error"] == 0.5 and not row["resolved"]
-    assert model_error("cord_damage+rate_extension", {"impact_I": 30}, checks(0.03)) == \
+    assert model_error("cord_damage+rate_extension", {"impact_I": 1.0}, checks(0.03)) == \
         pytest.approx(np.hypot(0.03, 0.02))
-    assert model_error("none", {"impact_I": 30}, checks(0.03)) == 0.0
-    assert model_error("cord_damage", {"impact_I": 30, "indentation_r50": 70}, checks(0.03)) == \
-        pytest.approx(0.01844, abs=1e-5)
+    assert model_error("none", {"impact_I": 1.0}, checks(0.03)) == 0.0
+    assert model_error("cord_damage", {"impact_I": 0.5, "indentation_r50": 0.5},
+                       checks(0.03)) == pytest.approx(np.sqrt(5e-4))
+
+
+def two_channel_trials(n_impact: int, n_indentation: int) -> list[Trial]:
+    """An impact trial (unit peak) and an indentation curve (peak 2 N) of the given lengths."""
+    t = np.linspace(0.0, 6e-3, n_impact)
+    c = np.linspace(0.01, 0.72, n_indentation)
+    return [Trial(Case.from_key("impact_I"), "1", t, np.sin(np.pi * t / 6e-3), "virtual"),
+            Trial(Case.from_key("indentation_r50"), "1", c, 2.0 * c ** 2 / 0.72 ** 2, "virtual")]
+
+
+def test_the_gap_weights_channels_equally_however_densely_they_are_sampled():
+    """A 2% gap (residual 0.02 x the peak, 31 samples) on the impact trial and none on the
+    indentation curve: the total is 2% / sqrt(2) = 1.41% whether the curve has 20 or 200
+    samples (pooled by samples, 200 would dilute it to 0.54%); the shares are 1 and 0 and the
+    case weights half each, split by samples within a channel."""
+    for n_ind in (20, 200):
+        trials = two_channel_trials(31, n_ind)
+        res = {trials[0].name: np.full(31, 0.02), trials[1].name: np.zeros(n_ind)}
+        g = gap_split(trials, res, 0.6)
+        assert g["total_rel_rms"] == pytest.approx(0.02 / np.sqrt(2.0))
+        assert g["channels"]["impact"]["share"] == pytest.approx(1.0)
+        assert g["channels"]["impact"]["rel_rms"] == pytest.approx(0.02)
+        assert g["channels"]["indentation"]["share"] == 0.0
+        assert case_weights(trials, res) == {"impact_I": 0.5, "indentation_r50": 0.5}
+    second = Trial(Case.from_key("impact_II"), "1", trials[0].x[:10], trials[0].y[:10], "virtual")
+    res[second.name] = np.zeros(10)
+    assert case_weights([*trials, second], res) == pytest.approx(
+        {"impact_I": 0.5 * 31 / 41, "impact_II": 0.5 * 10 / 41, "indentation_r50": 0.5})
 
 
 def test_alternatives_are_the_single_candidates_within_the_bic_margin():

@@ -14,7 +14,7 @@
   cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
   as a gap by their noise alone); otherwise the
   best candidate by BIC among those that *resolve* the gap -- remove more of it than
-  ``emulator_margin`` times their emulator's leave-one-out error, pooled over the calibration
+  ``emulator_margin`` times their emulator's leave-one-out error, weighted over the calibration
   cases as the gap is (:func:`model_error`; a fit through an emulator
   that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
   ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
@@ -227,12 +227,11 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
 
     base = evaluate(space.BASELINE)
     gap_before = base["calibration"]["total_rel_rms"]
-    samples = {c: sum(fits[space.BASELINE].residuals[t.name].size for t in cal
-                      if t.case.key == c) for c in settings.calibration}
+    weights = case_weights(cal, fits[space.BASELINE].residuals)
     ranking = []
     for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
         cal_rms = gap_split(cal, f.residuals, settings.split_compression)["total_rel_rms"]
-        em_err = model_error(name, samples, emulator_errors or {})
+        em_err = model_error(name, weights, emulator_errors or {})
         ranking.append({
             "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
             "delta_bic": f.bic - fits[space.BASELINE].bic,
@@ -248,7 +247,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     after = evaluate(chosen)
     held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
                  if held else None)
-    floor = noise_floor(trials, cal, fits[space.BASELINE].residuals)
+    floor = noise_floor(trials, cal)
     threshold = applied_threshold(settings.gap_threshold, settings.noise_multiple, floor)
     cause, reason = decide(gap_before, best, held_gaps, threshold,
                            settings.bic_margin, settings.residual_fraction)
@@ -300,22 +299,34 @@ def alternatives(chosen: str, ranking: Sequence[Mapping[str, Any]], margin: floa
             and r["bic"] - ref < margin]
 
 
-def model_error(name: str, samples: Mapping[str, int],
+def model_error(name: str, weights: Mapping[str, float],
                 checks: Mapping[str, Mapping[str, Any]]) -> float:
     """A model's emulator error on the calibration cases (share of the peak), on the scale of
-    the calibration gap it is compared with: per effect the leave-one-out RMS error of each
-    calibration case (the validation runs' where it has no leave-one-out) pooled by the case's
-    residual samples ``samples`` (case -> count), as ``total_rel_rms`` pools the misfit (an
-    emulator error in one channel can fake only its share of a gap pooled over two), then
-    root-sum-squared over the model's effects (0 for the baseline and for effects without
-    checks)."""
+    the calibration gap it is compared with: per effect the mean-square leave-one-out error of
+    the calibration cases (the validation runs' where a case has no leave-one-out) with the
+    cases' ``weights`` in that gap (:func:`case_weights`; an emulator error in one channel can
+    fake only its share of a gap over two), then root-sum-squared over the model's effects
+    (0 for the baseline and for effects without checks)."""
     total = 0.0
     for effect in model_for(name).effects:
         errs = {case: c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
-                for case in samples if (c := checks.get(f"{effect}/{case}"))}
-        n = sum(samples[case] for case in errs)
-        total += sum(samples[case] * e ** 2 for case, e in errs.items()) / n if n else 0.0
+                for case in weights if (c := checks.get(f"{effect}/{case}"))}
+        w = sum(weights[case] for case in errs)
+        total += sum(weights[case] * e ** 2 for case, e in errs.items()) / w if w else 0.0
     return math.sqrt(total)
+
+
+def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
+    """Each calibration case's weight in ``total_rel_rms`` (:func:`gap_split`): its residual
+    samples' part of its channel's, over the number of channels (the weights sum to 1)."""
+    n: dict[str, int] = {}
+    for t in cal:
+        n[t.case.key] = n.get(t.case.key, 0) + res[t.name].size
+    per_channel: dict[str, int] = {}
+    for c, k in n.items():
+        per_channel[Case.from_key(c).channel] = per_channel.get(Case.from_key(c).channel, 0) + k
+    return {c: k / (per_channel[Case.from_key(c).channel] * len(per_channel))
+            for c, k in n.items()}
 
 
 def decide(gap_before: float, best: Mapping[str, Any] | None,
@@ -357,19 +368,17 @@ def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
     return out
 
 
-def noise_floor(trials: Sequence[Trial], cal: Sequence[Trial], res: Mapping[str, np.ndarray]
-                ) -> float:
+def noise_floor(trials: Sequence[Trial], cal: Sequence[Trial]) -> float:
     """The calibration gap that the noise alone leaves: per channel of the calibration trials
     ``cal``, the noise sd estimated from all ``trials`` of it (a property of the measurement,
     not of the fit: more samples, less scatter; from ~40 samples it scatters by ~25%) over the
-    calibration trials' peak, pooled by the residual samples ``res`` as ``total_rel_rms``
+    calibration trials' peak, pooled over the channels with equal weight as ``total_rel_rms``
     pools the misfit."""
-    level, n = {}, {}
+    level = []
     for ch in sorted({t.case.channel for t in cal}):
         sd = float(np.mean([stats.noise_sd(t.y) for t in trials if t.case.channel == ch]))
-        level[ch] = sd / max(float(np.max(np.abs(t.y))) for t in cal if t.case.channel == ch)
-        n[ch] = sum(res[t.name].size for t in cal if t.case.channel == ch)
-    return float(np.sqrt(sum(n[ch] * level[ch] ** 2 for ch in level) / max(sum(n.values()), 1)))
+        level.append(sd / max(float(np.max(np.abs(t.y))) for t in cal if t.case.channel == ch))
+    return float(np.sqrt(np.mean(np.square(level))))
 
 
 def applied_threshold(gap_threshold: float, noise_multiple: float, floor: float) -> float:
@@ -395,5 +404,5 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "alternatives", "applied_threshold", "decide", "diagnose",
-           "emulators_from_library", "model_error", "noise_floor", "parsimonious"]
+__all__ = ["DiagnosisSettings", "alternatives", "applied_threshold", "case_weights", "decide",
+           "diagnose", "emulators_from_library", "model_error", "noise_floor", "parsimonious"]

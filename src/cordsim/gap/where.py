@@ -1,8 +1,11 @@
 """Where the gap lies: the misfit of a fitted model split by channel, case and phase, with ratings.
 
-The discrepancy measure is the sum of squared residuals, each channel's residuals divided by that
-channel's peak |y| (so millimetres and newtons add up): a phase's share is its part of the total,
-so the shares of all phases of all channels sum to 1. For each case the report adds the ratings
+The discrepancy measure is the mean square of the residuals, each channel's residuals divided by
+that channel's peak |y| (so millimetres and newtons add up), averaged over the channels with
+equal weight: how densely a channel is sampled (4,500 Hz trajectories, indentation curves every
+1% of compression) must not decide how much it counts, or a channel with many samples and no
+gap dilutes a gap in the other. A phase's share is its part of that total, so the shares of all
+phases of all channels sum to 1. For each case the report adds the ratings
 the field uses (CORA with size and shape weighted equally, ISO/TS 18571, both averaged over the
 trials), the phase durations of experiment and model (impact: the paper's method) and the peak
 values.
@@ -80,8 +83,8 @@ def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> di
 
 def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
               split_compression: float) -> dict[str, Any]:
-    """Share of the total (peak-normalised) squared misfit and relative RMS, per channel and
-    phase; ``total_rel_rms`` over everything."""
+    """Share of the total (peak-normalised, channels weighted equally) mean-square misfit and
+    relative RMS, per channel and phase; ``total_rel_rms`` over everything."""
     peak = {c: max(float(np.max(np.abs(t.y))) for t in trials if t.case.channel == c)
             for c in {t.case.channel for t in trials}}
     sse: dict[str, dict[str, float]] = {}
@@ -94,16 +97,16 @@ def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
             count.setdefault(tr.case.channel, {}).setdefault(phase, 0)
             sse[tr.case.channel][phase] += float(np.dot(sel, sel))
             count[tr.case.channel][phase] += sel.size
-    total = sum(v for ch in sse.values() for v in ch.values())
-    n_total = sum(v for ch in count.values() for v in ch.values())
-    out: dict[str, Any] = {"total_rel_rms": float(np.sqrt(total / max(n_total, 1))),
-                           "channels": {}}
+    # each channel's squared misfit per sample, over the number of channels: sums to the total
+    weight = {ch: 1.0 / (max(sum(count[ch].values()), 1) * len(sse)) for ch in sse}
+    total = sum(weight[ch] * v for ch in sse for v in sse[ch].values())
+    out: dict[str, Any] = {"total_rel_rms": float(np.sqrt(total)), "channels": {}}
     for ch in sorted(sse):
         ch_sse, ch_n = sum(sse[ch].values()), sum(count[ch].values())
         out["channels"][ch] = {
-            "share": ch_sse / total if total > 0 else 0.0,
+            "share": weight[ch] * ch_sse / total if total > 0 else 0.0,
             "rel_rms": float(np.sqrt(ch_sse / max(ch_n, 1))),
-            "phases": {p: {"share": v / total if total > 0 else 0.0,
+            "phases": {p: {"share": weight[ch] * v / total if total > 0 else 0.0,
                            "rel_rms": float(np.sqrt(v / max(count[ch][p], 1)))}
                        for p, v in sse[ch].items()}}
     return out
