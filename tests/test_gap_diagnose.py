@@ -18,7 +18,7 @@ import pytest
 import xarray as xr
 from scipy.interpolate import RBFInterpolator
 
-from cordsim.gap import emulator, space
+from cordsim.gap import emulator, space, stats
 from cordsim.gap import report as gap_report
 from cordsim.gap.diagnose import (
     DiagnosisSettings,
@@ -27,6 +27,7 @@ from cordsim.gap.diagnose import (
     diagnose,
     emulators_from_library,
     model_error,
+    noise_floor,
     parsimonious,
 )
 from cordsim.gap.fit import Predictor, discretisation_key, model_for
@@ -415,9 +416,15 @@ def test_the_gap_weights_channels_equally_however_densely_they_are_sampled():
     """A 2% gap (residual 0.02 x the peak, 31 samples) on the impact trial and none on the
     indentation curve: the total is 2% / sqrt(2) = 1.41% whether the curve has 20 or 200
     samples (pooled by samples, 200 would dilute it to 0.54%); the shares are 1 and 0 and the
-    case weights half each, split by samples within a channel."""
+    case weights half each, split by samples within a channel. The noise floor weights the
+    channels alike: noise on the impact trial only gives its level over sqrt(2)."""
+    noise = np.random.default_rng(3).normal(0.0, 0.01, 31)
     for n_ind in (20, 200):
         trials = two_channel_trials(31, n_ind)
+        noisy = dataclasses.replace(trials[0], y=trials[0].y + noise)
+        level = stats.noise_sd(noisy.y) / np.max(np.abs(noisy.y))
+        assert noise_floor([noisy, trials[1]], [noisy, trials[1]]) == pytest.approx(
+            level / np.sqrt(2.0), rel=1e-6)
         res = {trials[0].name: np.full(31, 0.02), trials[1].name: np.zeros(n_ind)}
         g = gap_split(trials, res, 0.6)
         assert g["total_rel_rms"] == pytest.approx(0.02 / np.sqrt(2.0))

@@ -319,14 +319,12 @@ def model_error(name: str, weights: Mapping[str, float],
 def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
     """Each calibration case's weight in ``total_rel_rms`` (:func:`gap_split`): its residual
     samples' part of its channel's, over the number of channels (the weights sum to 1)."""
-    n: dict[str, int] = {}
-    for t in cal:
-        n[t.case.key] = n.get(t.case.key, 0) + res[t.name].size
+    n: dict[Case, int] = {}
     per_channel: dict[str, int] = {}
-    for c, k in n.items():
-        per_channel[Case.from_key(c).channel] = per_channel.get(Case.from_key(c).channel, 0) + k
-    return {c: k / (per_channel[Case.from_key(c).channel] * len(per_channel))
-            for c, k in n.items()}
+    for t in cal:
+        n[t.case] = n.get(t.case, 0) + res[t.name].size
+        per_channel[t.case.channel] = per_channel.get(t.case.channel, 0) + res[t.name].size
+    return {c.key: k / (per_channel[c.channel] * len(per_channel)) for c, k in n.items()}
 
 
 def decide(gap_before: float, best: Mapping[str, Any] | None,
