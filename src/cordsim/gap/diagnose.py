@@ -55,7 +55,7 @@ from cordsim.gap import emulator, space, stats
 from cordsim.gap.fit import FitResult, Predictor, fit_model, model_for, refit_specimens
 from cordsim.gap.library import Case, load_runs
 from cordsim.gap.trials import Trial
-from cordsim.gap.where import case_metrics, gap_split, model_at
+from cordsim.gap.where import case_metrics, gap_split, model_at, sample_weights
 
 log = logging.getLogger(__name__)
 
@@ -317,14 +317,13 @@ def model_error(name: str, weights: Mapping[str, float],
 
 
 def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
-    """Each calibration case's weight in ``total_rel_rms`` (:func:`gap_split`): its residual
-    samples' part of its channel's, over the number of channels (the weights sum to 1)."""
-    n: dict[Case, int] = {}
-    per_channel: dict[str, int] = {}
+    """Each calibration case's weight in ``total_rel_rms``: the sum of its residual samples'
+    :func:`~cordsim.gap.where.sample_weights` (the weights of all cases sum to 1)."""
+    weight = sample_weights(cal, res)
+    out: dict[str, float] = {}
     for t in cal:
-        n[t.case] = n.get(t.case, 0) + res[t.name].size
-        per_channel[t.case.channel] = per_channel.get(t.case.channel, 0) + res[t.name].size
-    return {c.key: k / (per_channel[c.channel] * len(per_channel)) for c, k in n.items()}
+        out[t.case.key] = out.get(t.case.key, 0.0) + weight[t.name] * res[t.name].size
+    return out
 
 
 def decide(gap_before: float, best: Mapping[str, Any] | None,
