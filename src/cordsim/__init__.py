@@ -5,8 +5,10 @@ SI units (m, kg, s, N, Pa) everywhere inside the package; configuration values c
 in the key name and are converted once, in :mod:`cordsim.units`.
 
 Importing the package points Numba's on-disk cache (unless ``NUMBA_CACHE_DIR`` is already set) at
-``.numba_cache/<source hash>`` inside the project: Numba does not notice when a function defined in
-another file changes, so a cache keyed by the whole package source can never serve stale code.
+``.numba_cache/<source hash>`` inside the project, the hash of :data:`JIT_SOURCES`: Numba does not
+notice when a function defined in another file changes, so a cache keyed by the sources of every
+compiled function that calls into another file can never serve stale code, and an edit anywhere
+else (the gap diagnosis, a scenario, the plots) compiles nothing again and reruns no warm-up.
 
 It also makes idle OpenMP workers sleep (``OMP_WAIT_POLICY=PASSIVE``, unless the variable is set).
 The solver runs its element kernels on its own threads and its nodal loops as Numba parallel
@@ -43,11 +45,17 @@ def source_hash(*parts: str) -> str:
     return digest.hexdigest()[:16]
 
 
+#: the package parts holding the compiled (Numba) code and everything it calls: the key of the
+#: on-disk cache and of the workflow's warm-up. ``bench.py``'s one compiled loop calls nothing
+#: and Numba checks its own file, so it needs no key (tests/test_numba_cache.py checks both).
+JIT_SOURCES = ("solver", "materials")
+
+
 def _numba_cache_dir() -> Path:
     project = _PACKAGE.parents[1]
     base = project / ".numba_cache" if (project / "pyproject.toml").exists() else (
         Path.home() / ".cache" / "cordsim" / "numba")
-    return base / source_hash()
+    return base / source_hash(*JIT_SOURCES)
 
 
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")

@@ -1,14 +1,17 @@
 """Run `snakemake -n` in a completed smoke run and read which jobs it would run."""
 
 import subprocess
+from collections.abc import Mapping
 from pathlib import Path
 
 
-def dry_run(smoke_dir: Path, *overlays: Path) -> dict[str, int]:
-    """Jobs (rule -> count) that `snakemake -n` would run with the given config overlays."""
+def dry_run(smoke_dir: Path, *overlays: Path, env: Mapping[str, str] | None = None
+            ) -> dict[str, int]:
+    """Jobs (rule -> count) that `snakemake -n` would run with the given config overlays (and
+    environment ``env``, default this process's)."""
     cmd = ["snakemake", "-n", "--configfiles", "config/smoke.yaml"]
     cmd += [str(p) for p in overlays]
-    out = subprocess.run(cmd, cwd=smoke_dir, capture_output=True, text=True)
+    out = subprocess.run(cmd, cwd=smoke_dir, capture_output=True, text=True, env=env)
     if out.returncode != 0:
         raise AssertionError(f"snakemake -n failed:\n{out.stdout}\n{out.stderr}")
     return parse_job_stats(out.stdout + out.stderr)

@@ -1,11 +1,15 @@
 """Incremental reruns (issues 2 and 8): after a complete smoke run, changing one configuration value
 makes `snakemake -n` list exactly the jobs downstream of it, and nothing else."""
 
+import os
+import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 import yaml
 
+import cordsim
 from snakemake_dry_run import dry_run
 
 pytestmark = pytest.mark.workflow
@@ -100,11 +104,15 @@ def runs(*groups, relax=True):
             {**INDENTATION, **REPORT},
         ),
         (  # the emulators' smoothing: the gap stage's fits and the report, never a library run
-            # (a run reads only the gap.library keys of cordsim.gap.library.RUN_SETTINGS) nor the
-            # reproduction table (no gap row)
+            # (a run reads only its channel's gap.library keys, cordsim.gap.library.RUN_SETTINGS)
+            # nor the reproduction table (no gap row)
             {"gap": {"library": {"smoothing": 1.0e-6}}},
             {**{k: v for k, v in GAP.items() if k not in ("gap_library_run", "gap_virtual")},
              "report": 1, "all": 1},
+        ),
+        (  # the indentation library's depth: no run of an impact-only suite, no job at all
+            {"gap": {"library": {"final_compression": 0.8}}},
+            {},
         ),
         (  # the virtual data's noise: the fits, never a simulation
             {"fitting": {"virtual": {"noise_fraction": 0.03}}},
@@ -115,6 +123,31 @@ def runs(*groups, relax=True):
 )
 def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, change, expected):
     assert dry_run(smoke_dir, overlay(tmp_path, change)) == expected
+
+
+@pytest.mark.parametrize("module, expected", [
+    # the indentation scenario: the indentation runs, and the gap library's (its hash holds
+    # every scenario) -- no warm-up, whose rerun would rerun every simulation
+    ("scenarios/indentation.py", {**INDENTATION, **GAP, **REPORT}),
+    # a diagnosis module: no job (analysis rules follow their scripts; docs/gap.md)
+    ("gap/where.py", {}),
+    # the compiled code: the warm-up and every simulation
+    ("solver/hex8.py", None),
+])
+def test_a_source_edit_reruns_the_simulations_that_read_it(smoke_dir, tmp_path, module,
+                                                            expected):
+    package = Path(cordsim.__file__).parent
+    src = tmp_path / "src"  # a copy of the package, beside the project's data (it reads them)
+    shutil.copytree(package, src / "cordsim", ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "data").symlink_to(package.parents[1] / "data")
+    edited = src / "cordsim" / module
+    edited.write_text(edited.read_text() + "\n# an edit\n")
+    jobs = dry_run(smoke_dir, env={**os.environ, "PYTHONPATH": str(src)})
+    if expected is None:
+        assert jobs["numba_warmup"] == 1 and jobs["impact_run"] == runs(*STUDY_RUNS)["impact_run"]
+        assert jobs["indentation_run"] == 2 and jobs["gap_library_run"] == GAP["gap_library_run"]
+    else:
+        assert jobs == expected
 
 
 def test_bad_value_stops_before_any_job_with_key_value_and_range(smoke_dir, tmp_path):

@@ -1,6 +1,6 @@
 # Shared by every stage: configuration validation, the simulation source hash, target lists.
 
-from cordsim import source_hash
+from cordsim import JIT_SOURCES, source_hash
 from cordsim.config import validate_config
 
 # Fail before any job starts, with one line per offending key (key, value, allowed range).
@@ -10,9 +10,10 @@ NUMBA_WARMUP = "results/.warmup/numba.done"
 
 # Source hashes, a param of each simulation rule: the sources its results depend on (solver,
 # laws, and the scenario that builds the model and computes the outputs), so an edit reruns
-# exactly the simulations it can change. The warm-up's is the whole package's, as the Numba
-# cache directory's is (cordsim._numba_cache_dir).
-_SOLVER = ("solver", "materials")
+# exactly the simulations it can change. The warm-up's is that of the compiled code, as the Numba
+# cache directory's is (cordsim.JIT_SOURCES): every simulation takes the warm-up as input, so an
+# edit that reran it would rerun them all.
+_SOLVER = JIT_SOURCES  # the solver and the material laws
 _SCENARIO = (*_SOLVER, "scenarios/common.py")
 MATERIAL_HASH = source_hash(*_SOLVER, "fitting.py")
 IMPACT_HASH = source_hash(*_SCENARIO, "scenarios/impact.py", "scenarios/metrics.py", "analysis")
@@ -22,9 +23,9 @@ INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
 # those modules is rerun with --forcerun gap_diagnose_blind, and no simulation reruns for it
 GAP_HASH = source_hash(*_SOLVER, "scenarios", "analysis", "gap/effects.py", "gap/space.py",
                        "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
-PACKAGE_HASH = source_hash()
+JIT_HASH = source_hash(*JIT_SOURCES)
 
-# Numba's on-disk cache: importing cordsim points it at .numba_cache/<package source hash>.
+# Numba's on-disk cache: importing cordsim points it at .numba_cache/<JIT_HASH>.
 
 STAGE_TARGETS = []
 # each stage appends its results/tables/reproduction/<stage>.csv (rows: cordsim.reproduction.row)

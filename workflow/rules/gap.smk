@@ -10,7 +10,7 @@ import re
 
 from cordsim.experimental import find_files
 from cordsim.gap.library import plan as gap_plan
-from cordsim.gap.library import run_settings
+from cordsim.gap.library import Case, cases, run_settings
 from cordsim.gap.pipeline import emulator_options
 from cordsim.gap.space import BASELINE
 
@@ -23,9 +23,10 @@ GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
 # digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
 GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files("indentation")]
 GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.pdf"]
-# Each job gets the impact / indentation section only if one of its cases is of that channel
-# (None otherwise), so that a value of the other case never reruns it.
-GAP_SIM = dict(library=run_settings(GAP["library"]), materials=GAP_MATERIALS)
+# Each job gets the impact / indentation section, and of gap.library the keys that runs of a
+# channel read (cordsim.gap.library.RUN_SETTINGS), only for the channels of its cases (None or
+# absent otherwise), so that a value of the other channel never reruns it.
+GAP_CHANNELS = sorted({case.channel for case in cases(GAP["cases"])})
 
 if GAP["enabled"]:
     STAGE_TARGETS.extend([
@@ -53,7 +54,9 @@ rule gap_library_run:
                           else None),
         indentation=lambda w: (config["indentation"]
                                if GAP_PLAN[w.run]["case"].startswith("indentation_") else None),
-        **GAP_SIM,
+        library=lambda w: run_settings(GAP["library"],
+                                       [Case.from_key(GAP_PLAN[w.run]["case"]).channel]),
+        materials=GAP_MATERIALS,
         source_hash=GAP_HASH,
     wildcard_constraints:
         run="[A-Za-z0-9_.]+__(impact|indentation)_[A-Za-z0-9_.]+__[dv]_[0-9]+",
@@ -111,7 +114,8 @@ rule gap_virtual:
         virtual=GAP["virtual"],
         impact=config["impact"] if GAP["cases"]["impact_pellets"] else None,
         indentation=config["indentation"] if GAP_HAS_INDENTATION else None,
-        **GAP_SIM,
+        library=run_settings(GAP["library"], GAP_CHANNELS),
+        materials=GAP_MATERIALS,
         source_hash=GAP_HASH,
     wildcard_constraints:
         bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),

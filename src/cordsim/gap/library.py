@@ -141,16 +141,18 @@ def scaled_mesh(mesh: Mesh, scale: float) -> Mesh:
     return dataclasses.replace(mesh, nodes=nodes, meta=meta)
 
 
-#: the ``gap.library`` keys a single run reads (:func:`run_case`): the rest (sizes, seeds, meshes)
-#: choose which runs there are, not what one run computes
-RUN_SETTINGS = ("grid_step_ms", "impact_window_ms", "compression_step", "final_compression",
-                "indentation_rates")
+#: per channel, the ``gap.library`` keys a single run of it reads (:func:`run_case`): the rest
+#: (sizes, seeds, meshes) choose which runs there are, not what one run computes
+RUN_SETTINGS = {"impact": ("grid_step_ms", "impact_window_ms"),
+                "indentation": ("compression_step", "final_compression", "indentation_rates")}
 
 
-def run_settings(lib: Mapping[str, Any]) -> dict[str, Any]:
-    """The part of ``gap.library`` that one run reads (a workflow job's parameters: a change
-    elsewhere in the section reruns no existing run)."""
-    return {k: lib[k] for k in RUN_SETTINGS}
+def run_settings(lib: Mapping[str, Any], channels: Sequence[str] = tuple(RUN_SETTINGS)
+                 ) -> dict[str, Any]:
+    """The part of ``gap.library`` that a run of these channels reads (a workflow job's
+    parameters: a change elsewhere in the section, or in another channel's keys, reruns no
+    existing run)."""
+    return {k: lib[k] for ch in channels for k in RUN_SETTINGS[ch]}
 
 
 def grid(channel: str, settings: Mapping[str, Any]) -> np.ndarray:
@@ -167,8 +169,8 @@ def run_case(case: Case, mesh: Mesh, materials: Mapping[str, Mapping[str, Any]],
              point: Mapping[str, float], impact_section: Mapping[str, Any],
              indentation_section: Mapping[str, Any], settings: Mapping[str, Any]) -> xr.Dataset:
     """Simulate one library point and keep its channel on the grid (``x``, ``y``); the point,
-    case and cost are attributes. ``settings``: the ``gap.library`` section (grid, the
-    indentation ``final_compression`` and per-rate ``target_dt_us``)."""
+    case and cost are attributes. ``settings``: the ``gap.library`` keys of the case's
+    channel (:data:`RUN_SETTINGS`: its grid; indentation: also the per-rate ``target_dt_us``)."""
     effects, nuis = space.split_point(point)
     mats = apply(materials, effects) if effects else {k: dict(v) for k, v in materials.items()}
     mesh = scaled_mesh(mesh, nuis.get("cord_scale", 1.0))
