@@ -37,11 +37,14 @@ def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir, extra):
         "gap_blind_summary": 1}
 
 
-def test_indentation_overlay_adds_the_indentation_library_to_the_mid_size_suite(smoke_dir):
+@pytest.mark.parametrize("extra", [[], ["config/gap_deep_indentation.yaml"]])
+def test_indentation_overlay_adds_the_indentation_library_to_the_mid_size_suite(smoke_dir,
+                                                                                extra):
     """config/gap_indentation.yaml on gap_medium.yaml: the impact library's 124 runs and, for the
     one indentation rate, 4 baseline, 3 candidates x 8, pia_failure 24 and 5 validation runs and
-    the baseline's 5 again on the refinement mesh (62 more); 16 virtual jobs and diagnoses."""
-    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml",
-                                        "config/gap_indentation.yaml"]) == {
+    the baseline's 5 again on the refinement mesh (62 more); 16 virtual jobs and diagnoses; the
+    same with the deeper indentation on finer meshes (the tenth run)."""
+    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml", "config/gap_indentation.yaml",
+                                        *extra]) == {
         "gap_library_run": 186, "gap_virtual": 16, "gap_diagnose_blind": 16,
         "gap_blind_summary": 1}
