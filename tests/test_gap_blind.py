@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_gap_diagnose import NOMINAL, library
+from test_gap_diagnose import NOMINAL, NUIS, library
 
-from cordsim.gap import blind, paper_gap
+from cordsim.gap import blind, emulator, paper_gap, space
 
 
 def _report(cause, best, before=0.2, after=0.01):
@@ -58,6 +58,32 @@ def test_paper_gap_consistency_on_the_analytic_library():
     assert not rows["rate_extension"]["consistent"]
     assert abs(rows["rate_extension"]["unloading_ratio"] - 1.0) < 0.2
     assert np.isnan(rows["cord_damage"]["indentation_force_ratio_above_split"])
+
+
+def test_paper_gap_reads_the_indentation_curve_only_over_the_experiments_range():
+    """An indentation library to 85%: cord_damage's curve equals the baseline's up to 72% and is
+    softer beyond (up to 20% at 85%). The paper's experiments end at 72%, where its curve shows
+    no softening above the split, so the indentation evidence rules it out; read to 85% it
+    would seem to show the reported softening."""
+    grid = np.arange(0.0, 0.85 + 1e-9, 0.01)
+    nuis = {k: v for k, v in NUIS.items() if k != "velocity_m_s"}
+
+    def indentation(effect, n=12):
+        dims = space.dimensions(effect, nuis, "indentation")
+        points = [space.point(dims, u) for u in space.design(dims, n, 0)]
+        base = 10.0 * grid ** 2
+        rows = [base * (1.0 - (p.get("cord_damage.softening", 0.0) / 0.6) * 0.2
+                        * np.clip((grid - 0.72) / 0.13, 0.0, None)) for p in points]
+        return emulator.fit(dims, grid, points, np.vstack(rows))
+
+    ems = {**library(["none", "cord_damage"]), ("none", "indentation_r50"): indentation("none"),
+           ("cord_damage", "indentation_r50"): indentation("cord_damage")}
+    goal = paper_gap.targets()
+    deep, reported = (paper_gap.assess(ems, ["cord_damage"], NOMINAL, goal, n_search=64,
+                                       max_compression=m)[0] for m in (0.85, 0.72))
+    assert deep["consistent"] and deep["indentation_force_ratio_above_split"] < 0.99
+    assert not reported["consistent"]
+    assert reported["indentation_force_ratio_above_split"] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds():

@@ -224,6 +224,7 @@ rule gap_paper:
         nuisance=GAP["nuisance"],
         emulator=emulator_options(GAP["library"]),
         split_compression=GAP["diagnosis"]["split_compression"],
+        max_compression=config["indentation"]["final_compression"],  # the experiments' range
         seed=GAP["diagnosis"]["seed"],
         **GAP["paper"],
     log:

@@ -18,7 +18,8 @@ library = read_library(snakemake.input.library)
 ems, _ = emulators_from_library(library, nuisance, **p.emulator)
 rows = paper_gap.assess(ems, p.candidates, fixed_nuisances(nuisance),
                         paper_gap.targets(Path(snakemake.input.paper).parent), p.n_search,
-                        p.seed, p.ratio_tolerance, p.split_compression, p.force_tolerance)
+                        p.seed, p.ratio_tolerance, p.split_compression, p.force_tolerance,
+                        p.max_compression)
 df = pd.DataFrame([{**{k: v for k, v in r.items() if k != "parameters"},
                     "parameters": ";".join(f"{k}={v:.4g}" for k, v in r["parameters"].items())}
                    for r in rows])

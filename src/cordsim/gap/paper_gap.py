@@ -9,7 +9,10 @@ nominal nuisances) the effect's range is searched for the values closest to thos
 candidate is *consistent* when at some values in its range the unloading ratio reaches the
 target within ``ratio_tolerance`` while every pellet's maximum deformation stays within 7% of the
 baseline's, and -- where the library has indentation cases -- the force above the split is
-lower than the baseline's and below it within ``force_tolerance``.
+lower than the baseline's and below it within ``force_tolerance``. The indentation evidence
+covers the experiments' range only (``max_compression``, the indentation case's final
+compression): a library indented further (to separate pia tearing from cord damage) is not
+compared with the paper beyond it.
 """
 
 from __future__ import annotations
@@ -48,7 +51,7 @@ def unloading(x: np.ndarray, d: np.ndarray, sample_rate: float = 4500.0) -> floa
 def assess(emulators: Mapping[tuple[str, str], Emulator], candidates: Sequence[str],
            nominal: Mapping[str, float], goal: Mapping[str, float], n_search: int = 256,
            seed: int = 0, ratio_tolerance: float = 0.2, split_compression: float = 0.6,
-           force_tolerance: float = 0.1) -> list[dict[str, Any]]:
+           force_tolerance: float = 0.1, max_compression: float = 1.0) -> list[dict[str, Any]]:
     """One row per candidate: consistent?, the values closest to the targets and what they give."""
     impact = sorted(c for (e, c) in emulators if e == BASELINE and c.startswith("impact_"))
     indent = sorted(c for (e, c) in emulators if e == BASELINE and c.startswith("indentation_"))
@@ -71,8 +74,8 @@ def assess(emulators: Mapping[tuple[str, str], Emulator], candidates: Sequence[s
             for c in indent:
                 em = emulators[(name, c)]
                 f = em.predict(vals) / np.maximum(base[c], 1e-12)
-                hi = em.x >= split_compression
-                lo = (em.x > 0.1) & ~hi
+                hi = (em.x >= split_compression) & (em.x <= max_compression)
+                lo = (em.x > 0.1) & (em.x < split_compression)
                 above.append(float(np.mean(f[hi])))
                 below.append(float(np.max(np.abs(f[lo] - 1.0))))
             r = float(np.nanmean(ratio))
