@@ -35,10 +35,9 @@ def _modules():
         yield path, ast.parse(path.read_text())
 
 
-def test_the_key_holds_the_solver_and_the_laws():
+def test_every_part_of_the_key_holds_compiled_code():
     compiled = {path.relative_to(PACKAGE).parts[0] for path, tree in _modules()
                 if _compiled_functions(tree)}
-    assert {"solver", "materials"} <= compiled
     assert set(cordsim.JIT_SOURCES) <= compiled
 
 

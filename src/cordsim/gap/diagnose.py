@@ -322,7 +322,7 @@ def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[st
     weight = sample_weights(cal, res)
     out: dict[str, float] = {}
     for t in cal:
-        out[t.case.key] = out.get(t.case.key, 0.0) + weight[t.name] * res[t.name].size
+        out[t.case.key] = out.get(t.case.key, 0.0) + weight[t.case.channel] * res[t.name].size
     return out
 
 

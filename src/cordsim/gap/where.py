@@ -82,13 +82,13 @@ def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> di
 
 
 def sample_weights(trials: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
-    """Trial name -> the weight of each of its residual samples in the discrepancy: 1 / (its
-    channel's residual samples x the number of channels), so that every channel weighs the
-    same however densely it is sampled, and the weights of all samples sum to 1."""
+    """Channel -> the weight of each of its residual samples in the discrepancy: 1 / (the
+    channel's residual samples x the number of channels), so that every channel weighs the same
+    however densely it is sampled, and the weights of all samples sum to 1."""
     n: dict[str, int] = {}
     for tr in trials:
         n[tr.case.channel] = n.get(tr.case.channel, 0) + res[tr.name].size
-    return {tr.name: 1.0 / (max(n[tr.case.channel], 1) * len(n)) for tr in trials}
+    return {ch: 1.0 / (max(k, 1) * len(n)) for ch, k in n.items()}
 
 
 def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
@@ -97,30 +97,25 @@ def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
     relative RMS, per channel and phase; ``total_rel_rms`` over everything."""
     peak = {c: max(float(np.max(np.abs(t.y))) for t in trials if t.case.channel == c)
             for c in {t.case.channel for t in trials}}
-    weight = sample_weights(trials, res)
     sse: dict[str, dict[str, float]] = {}
     count: dict[str, dict[str, int]] = {}
-    share: dict[str, dict[str, float]] = {}
     for tr in trials:
         r = res[tr.name] / peak[tr.case.channel]
         for phase, mask in phase_masks(tr, split_compression).items():
             sel = r[mask[: r.size]]
-            ch = tr.case.channel
-            e = float(np.dot(sel, sel))
-            sse.setdefault(ch, {}).setdefault(phase, 0.0)
-            count.setdefault(ch, {}).setdefault(phase, 0)
-            share.setdefault(ch, {}).setdefault(phase, 0.0)
-            sse[ch][phase] += e
-            count[ch][phase] += sel.size
-            share[ch][phase] += weight[tr.name] * e
-    total = sum(v for ch in share for v in share[ch].values())
+            sse.setdefault(tr.case.channel, {}).setdefault(phase, 0.0)
+            count.setdefault(tr.case.channel, {}).setdefault(phase, 0)
+            sse[tr.case.channel][phase] += float(np.dot(sel, sel))
+            count[tr.case.channel][phase] += sel.size
+    weight = sample_weights(trials, res)
+    total = sum(weight[ch] * v for ch in sse for v in sse[ch].values())
     out: dict[str, Any] = {"total_rel_rms": float(np.sqrt(total)), "channels": {}}
     for ch in sorted(sse):
         ch_sse, ch_n = sum(sse[ch].values()), sum(count[ch].values())
         out["channels"][ch] = {
-            "share": sum(share[ch].values()) / total if total > 0 else 0.0,
+            "share": weight[ch] * ch_sse / total if total > 0 else 0.0,
             "rel_rms": float(np.sqrt(ch_sse / max(ch_n, 1))),
-            "phases": {p: {"share": share[ch][p] / total if total > 0 else 0.0,
+            "phases": {p: {"share": weight[ch] * v / total if total > 0 else 0.0,
                            "rel_rms": float(np.sqrt(v / max(count[ch][p], 1)))}
                        for p, v in sse[ch].items()}}
     return out
