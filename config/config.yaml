@@ -237,6 +237,8 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     emulator_margin: 1.0     # the winner removes more of the gap than this x its emulator's
                              # leave-one-out error (0: off)
     pair_margin: 0.0         # delta BIC a pair needs over its best member (0: off; docs/gap.md)
+    gap_decision: pooled     # pooled: the gap of all channels decides; per_channel: each
+                             # channel against its own threshold (docs/gap.md, "A tenth run")
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0

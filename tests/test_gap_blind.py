@@ -94,16 +94,14 @@ def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds()
     named; and a fourth, an outside effect whose best candidate does not resolve its gap, is
     unexplained (correct) above the threshold."""
     def report(best, before, after, delta_bic=-50.0):
-        gap = {"calibration": {"total_rel_rms": before}, "held_out": {"total_rel_rms": before}}
-        low = {"calibration": {"total_rel_rms": after}, "held_out": {"total_rel_rms": after}}
-        return {"best_candidate": best,
-                "ranking": [{"model": best, "delta_bic": delta_bic, "calibration_rel_rms": after,
-                             "resolved": True}, {"model": "none"}],
-                "shrinkage": {"before": gap, "after": low},
-                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35},
-                "threshold": {"noise_multiple": 0.0, "noise_floor": 0.004}}
+        row = {"model": best, "delta_bic": delta_bic, "calibration_rel_rms": after}
+        return {"scopes": {"impact": {"gap": before, "noise_floor": 0.004, "best": row,
+                                      "held": [before, after]}},
+                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35,
+                             "noise_multiple": 0.0, "gap_decision": "pooled"},
+                "threshold": {"channels": {"impact": {"gap": before, "noise_floor": 0.004}}}}
     unresolved = report("cord_damage", 0.02, 0.001)
-    unresolved["ranking"][0]["resolved"] = False
+    unresolved["scopes"]["impact"]["best"] = None
     cases = [({"effects": {}}, report("fluid_flow", 0.01, 0.002)),
              ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001)),
              ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001, -5.0)),
@@ -114,9 +112,35 @@ def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds()
     assert list(df.misses) == [0, 0, 3]
     assert list(df.wrong) == [2, 1, 3]
     for _, rep in cases:  # twice a 0.4% noise floor: 0.8%, above the lowest threshold only
-        rep["threshold"]["noise_multiple"] = 2.0
+        rep["settings"]["noise_multiple"] = 2.0
     noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
     assert list(noisy.correct) == [2, 3]  # 0.8% still below the null case's 1%
-    cases[0][1]["threshold"]["noise_floor"] = 0.006  # 1.2%: the null case's 1% is noise
+    for where in (cases[0][1]["scopes"]["impact"], cases[0][1]["threshold"]["channels"]["impact"]):
+        where["noise_floor"] = 0.006  # 1.2%: the null case's 1% is noise
     noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
     assert list(noisy.correct) == [3, 3] and list(noisy.false_findings) == [0, 0]
+
+
+def test_threshold_sweep_reads_each_channel_against_its_own_threshold_when_asked():
+    """Damage that misses the impact trials by 2% and the indentation curve by 0.1%: pooled,
+    the gap is sqrt((2^2 + 0.1^2) / 2) = 1.42%, missed at a 1.5% threshold; decided per
+    channel the impact gap alone is read there and cord_damage is named. At 0.5% both name it;
+    at 3% both miss it."""
+    row = {"model": "cord_damage", "delta_bic": -50.0, "calibration_rel_rms": 0.001}
+    pooled_gap = float(np.hypot(0.02, 0.001) / np.sqrt(2.0))
+    rep = {"scopes": {"impact": {"gap": 0.02, "noise_floor": 0.001, "best": row,
+                                 "held": [0.02, 0.002]},
+                      "indentation": {"gap": 0.001, "noise_floor": 0.001, "best": None,
+                                      "held": [0.02, 0.002]},
+                      "impact+indentation": {"gap": pooled_gap, "noise_floor": 0.001,
+                                             "best": row, "held": [0.02, 0.002]}},
+           "settings": {"bic_margin": 10.0, "residual_fraction": 0.35, "noise_multiple": 2.0,
+                        "gap_decision": "pooled"},
+           "threshold": {"channels": {"impact": {"gap": 0.02, "noise_floor": 0.001},
+                                      "indentation": {"gap": 0.001, "noise_floor": 0.001}}}}
+    cases = [({"effects": {"cord_damage": {}}}, rep)]
+    pooled = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
+    rep["settings"]["gap_decision"] = "per_channel"
+    per_channel = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
+    assert list(pooled.correct) == [1, 0, 0] and list(pooled.misses) == [0, 1, 1]
+    assert list(per_channel.correct) == [1, 1, 0] and list(per_channel.misses) == [0, 0, 1]

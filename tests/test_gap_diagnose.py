@@ -224,6 +224,8 @@ def test_bad_settings_name_the_key():
         DiagnosisSettings(calibration=("impact_I",), candidates=(), gap_threshold=2.0)
     with pytest.raises(ValueError, match="effect 'magic'"):
         DiagnosisSettings(calibration=("impact_I",), candidates=("magic",))
+    with pytest.raises(ValueError, match=r"gap_decision = 'channel'.*'per_channel'"):
+        DiagnosisSettings(calibration=("impact_I",), candidates=(), gap_decision="channel")
 
 
 def test_thin_library_falls_back_to_an_interpolating_linear_basis():
@@ -464,3 +466,51 @@ def test_a_pair_must_beat_its_best_member_by_the_pair_margin():
     assert parsimonious(rows[0], rows, 10.0)["model"] == "a+b"
     assert parsimonious(rows[1], rows, 10.0)["model"] == "c"
     assert parsimonious(None, rows, 10.0) is None
+
+
+COMPRESSION = np.linspace(0.0, 0.72, 73)
+
+
+def indentation_curve(values: dict) -> np.ndarray:
+    """An analytic indentation force (2 N peak, scaled by cord_scale) that no effect moves."""
+    return 2.0 * values["cord_scale"] * (COMPRESSION / 0.72) ** 2
+
+
+def test_per_channel_decision_reads_the_gap_where_it_lies():
+    """Damage (softening 0.03) misses the impact trajectory by 1.45% and leaves the indentation
+    curve (0.15% noise) alone, at 0.18%: pooled with equal channel weights the gap is 1.03%
+    (sqrt((1.45^2 + 0.18^2) / 2)), below a 1.2% threshold, so the diagnosis says none; decided
+    per channel, the impact gap is above it and cord_damage, which fits the impact trials to
+    0.16%, is named. On impact trials alone the two decisions are the same."""
+    ems = library(["none", "cord_damage"])
+    for effect in ("none", "cord_damage"):
+        dims = space.dimensions(effect, NUIS, "indentation")
+        points = [space.point(dims, u) for u in space.design(dims, 20, 3)]
+        ems[(effect, "indentation_r50")] = emulator.fit(
+            dims, COMPRESSION, points, np.vstack([indentation_curve(p) for p in points]))
+    rng = np.random.default_rng(5)
+    data = trials_from({**NOMINAL, "cord_damage.softening": 0.03}, rng)
+    c = COMPRESSION[1:]
+    data.append(Trial(Case.from_key("indentation_r50"), "1", c,
+                      np.interp(c, COMPRESSION, indentation_curve(NOMINAL))
+                      + rng.normal(0.0, 0.003, c.size), "virtual"))
+    pooled = DiagnosisSettings(calibration=("impact_I", "indentation_r50"),
+                               candidates=("cord_damage",), pairs=False, n_starts=2,
+                               gap_threshold=0.012)
+    rep = diagnose(data, ems, pooled)
+    gaps = {ch: v["gap"] for ch, v in rep["threshold"]["channels"].items()}
+    assert gaps["impact"] == pytest.approx(0.0145, abs=0.001)
+    assert gaps["indentation"] == pytest.approx(0.0018, abs=0.0005)
+    assert rep["scopes"]["impact+indentation"]["gap"] == pytest.approx(
+        np.sqrt((gaps["impact"] ** 2 + gaps["indentation"] ** 2) / 2), rel=1e-9)
+    assert rep["cause"] == "none", rep["cause_reason"]
+    rep = diagnose(data, ems, dataclasses.replace(pooled, gap_decision="per_channel"))
+    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    assert rep["decision_channels"] == ["impact"]
+    assert rep["scopes"]["impact"]["gap"] == pytest.approx(gaps["impact"], rel=1e-9)
+    assert rep["ranking"][0]["calibration_rel_rms"] < 0.35 * gaps["impact"]
+    impact_only = [t for t in data if t.case.channel == "impact"]
+    one = dataclasses.replace(pooled, calibration=("impact_I",))
+    a, b = (diagnose(impact_only, ems, dataclasses.replace(one, gap_decision=d))
+            for d in ("pooled", "per_channel"))
+    assert a["cause"] == b["cause"] and a["ranking"] == b["ranking"]

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from cordsim.gap.diagnose import applied_threshold, decide  # noqa: E402
+from cordsim.gap.diagnose import judge  # noqa: E402
 from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 
@@ -84,22 +84,14 @@ def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]]
     it ((truth, report) pairs; each report's other thresholds kept, its noise floor times
     ``noise_multiple`` included): correct, partial, wrong,
     ``false_findings`` (a cause other than none for no effect) and ``misses`` (none where an
-    effect is hidden). Exact: the rest of a report does not depend on the threshold."""
+    effect is hidden). Exact: the report holds the decision's inputs for every set of channels
+    a decision may read (``scopes``), and none of them depends on the threshold."""
     rows = []
     for th in thresholds:
         count = {"correct": 0, "partial": 0, "wrong": 0, "false_findings": 0, "misses": 0}
         for truth, rep in cases:
             cls, expected = truth_class(truth["effects"])
-            s, st = rep["shrinkage"], rep["settings"]
-            held = ((s["before"]["held_out"]["total_rel_rms"],
-                     s["after"]["held_out"]["total_rel_rms"]) if "held_out" in s["before"]
-                    else None)
-            best = next((r for r in rep["ranking"] if r["model"] == rep["best_candidate"]
-                         and r["model"] != BASELINE and r.get("resolved", True)), None)
-            t = rep["threshold"]
-            cause, _ = decide(s["before"]["calibration"]["total_rel_rms"], best, held,
-                              applied_threshold(th, t["noise_multiple"], t["noise_floor"]),
-                              st["bic_margin"], st["residual_fraction"])
+            cause, _, _ = judge(rep["scopes"], rep["threshold"]["channels"], th, rep["settings"])
             count[_outcome(cls, expected, _pair(cause))] += 1
             count["false_findings"] += cls == "none" and cause != BASELINE
             count["misses"] += cls != "none" and cause == BASELINE

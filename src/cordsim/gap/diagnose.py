@@ -12,15 +12,18 @@
   of ``gap_threshold`` (relative RMS; the resolution set by noise, discretisation and emulator
   error) and ``noise_multiple`` times the data's own noise floor (:func:`noise_floor`: a model
   cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
-  as a gap by their noise alone); otherwise the
-  best candidate by BIC among those that *resolve* the gap -- remove more of it than
-  ``emulator_margin`` times their emulator's leave-one-out error, weighted over the calibration
-  cases as the gap is (:func:`model_error`; a fit through an emulator
-  that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
+  as a gap by their noise alone); otherwise the best candidate by BIC among those that
+  *resolve* the gap -- remove more of it than ``emulator_margin`` times their emulator's
+  leave-one-out error, weighted over the calibration cases as the gap is (:func:`model_error`;
+  a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
   ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
   ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
   the threshold) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
-  still reported, as partial);
+  still reported, as partial). With ``gap_decision: per_channel`` each channel's gap is held
+  against its own threshold and all of this is read on the channels above it only
+  (:func:`judge`; every subset's inputs are in the report's ``scopes``), so that a channel
+  without a gap (an indentation curve that an impact effect does not move) does not dilute
+  the other's;
 * ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
   of the best candidate's (or below it), resolved or not: mechanisms these trials do not tell
   apart from the one named (reported, not decided on; pia tearing near its onset and cord
@@ -65,6 +68,9 @@ def _check(key: str, value: Any, ok: bool, allowed: str) -> None:
         raise ValueError(f"gap.diagnosis.{key} = {value!r} is out of range; allowed: {allowed}")
 
 
+GAP_DECISIONS = ("pooled", "per_channel")
+
+
 @dataclass(frozen=True)
 class DiagnosisSettings:
     """``gap.diagnosis`` in SI: calibration case keys, candidates, thresholds, fit controls."""
@@ -80,6 +86,7 @@ class DiagnosisSettings:
     residual_fraction: float = 0.35
     emulator_margin: float = 1.0
     pair_margin: float = 0.0
+    gap_decision: str = "pooled"
     max_rel_se: float = 0.25
     n_starts: int = 4
     seed: int = 0
@@ -103,6 +110,8 @@ class DiagnosisSettings:
         _check("emulator_margin", self.emulator_margin, 0 <= self.emulator_margin <= 10,
                "[0, 10]")
         _check("pair_margin", self.pair_margin, self.pair_margin >= 0, ">= 0")
+        _check("gap_decision", self.gap_decision, self.gap_decision in GAP_DECISIONS,
+               f"{list(GAP_DECISIONS)}")
         _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
         amp = self.discretisation_amplitude
         _check("discretisation_amplitude", list(amp),
@@ -115,7 +124,7 @@ class DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
                    "seed", "discretisation_amplitude", "emulator_margin", "pair_margin",
-                   "noise_multiple"}
+                   "noise_multiple", "gap_decision"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
         kw = {k: tuple(v) if k == "discretisation_amplitude" else v
@@ -225,32 +234,61 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
             out["_held"] = (values, taus, res)
         return out
 
-    base = evaluate(space.BASELINE)
-    gap_before = base["calibration"]["total_rel_rms"]
-    weights = case_weights(cal, fits[space.BASELINE].residuals)
-    ranking = []
-    for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
-        cal_rms = gap_split(cal, f.residuals, settings.split_compression)["total_rel_rms"]
-        em_err = model_error(name, weights, emulator_errors or {})
-        ranking.append({
-            "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
-            "delta_bic": f.bic - fits[space.BASELINE].bic,
-            "parameters": {k: v for k, v in f.values.items() if "." in k},
-            "nuisances": {k: v for k, v in f.values.items() if "." not in k},
-            "identifiability": _ident(f), "calibration_rel_rms": cal_rms,
-            "emulator_error": em_err,
-            "resolved": gap_before - cal_rms > settings.emulator_margin * em_err})
-    candidates = [r for r in ranking if r["model"] != space.BASELINE]
-    best = parsimonious(next((r for r in candidates if r["resolved"]), None), candidates,
-                         settings.pair_margin)
-    chosen = (best or (candidates[0] if candidates else {"model": space.BASELINE}))["model"]
-    after = evaluate(chosen)
-    held_gaps = ((base["held_out"]["total_rel_rms"], after["held_out"]["total_rel_rms"])
-                 if held else None)
-    floor = noise_floor(trials, cal)
-    threshold = applied_threshold(settings.gap_threshold, settings.noise_multiple, floor)
-    cause, reason = decide(gap_before, best, held_gaps, threshold,
-                           settings.bic_margin, settings.residual_fraction)
+    sc = settings.split_compression
+    evaluated = {space.BASELINE: evaluate(space.BASELINE)}
+
+    def evaluated_for(name: str) -> dict[str, Any]:
+        if name not in evaluated:
+            evaluated[name] = evaluate(name)
+        return evaluated[name]
+
+    def scope_verdict(scope: tuple[str, ...]) -> dict[str, Any]:
+        """The decision's inputs with the gap read on the calibration (and held-out) trials
+        of the channels ``scope`` only: every model's misfit and emulator error there, the
+        best resolved candidate, the held-out gaps before and after the chosen model."""
+        cal_s = [t for t in cal if t.case.channel in scope]
+        held_s = [t for t in held if t.case.channel in scope] or held
+        gap = gap_split(cal_s, fits[space.BASELINE].residuals, sc)["total_rel_rms"]
+        weights = case_weights(cal_s, fits[space.BASELINE].residuals)
+        rows = []
+        for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
+            cal_rms = gap_split(cal_s, f.residuals, sc)["total_rel_rms"]
+            em_err = model_error(name, weights, emulator_errors or {})
+            rows.append({
+                "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
+                "delta_bic": f.bic - fits[space.BASELINE].bic,
+                "parameters": {k: v for k, v in f.values.items() if "." in k},
+                "nuisances": {k: v for k, v in f.values.items() if "." not in k},
+                "identifiability": _ident(f), "calibration_rel_rms": cal_rms,
+                "emulator_error": em_err,
+                "resolved": gap - cal_rms > settings.emulator_margin * em_err})
+        candidates = [r for r in rows if r["model"] != space.BASELINE]
+        best = parsimonious(next((r for r in candidates if r["resolved"]), None), candidates,
+                            settings.pair_margin)
+        chosen = (best or (candidates[0] if candidates else {"model": space.BASELINE}))["model"]
+        held_gaps = None
+        if held:
+            held_gaps = tuple(gap_split(held_s, evaluated_for(m)["_held"][2], sc)["total_rel_rms"]
+                              for m in (space.BASELINE, chosen))
+        return {"channels": list(scope), "gap": gap, "noise_floor": noise_floor(trials, cal_s),
+                "best": None if best is None else
+                {k: best[k] for k in ("model", "delta_bic", "calibration_rel_rms")},
+                "chosen": chosen, "held": held_gaps, "_ranking": rows}
+
+    base = evaluated[space.BASELINE]
+    channels = sorted({t.case.channel for t in cal})
+    scopes = ([tuple(channels)] if settings.gap_decision == "pooled" else
+              [s for k in range(1, len(channels) + 1) for s in itertools.combinations(channels, k)])
+    verdicts = {"+".join(s): scope_verdict(s) for s in scopes}
+    per_channel = {c: {"gap": base["calibration"]["channels"][c]["rel_rms"],
+                       "noise_floor": noise_floor(trials, [t for t in cal if t.case.channel == c])}
+                   for c in channels}
+    cause, reason, scope = judge(verdicts, per_channel, settings.gap_threshold, asdict(settings))
+    verdict = verdicts["+".join(scope or channels)]
+    ranking, chosen = verdict.pop("_ranking"), verdict["chosen"]
+    for v in verdicts.values():
+        v.pop("_ranking", None)
+    after = evaluated_for(chosen)
     shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
               "after": {k: v for k, v in after.items() if not k.startswith("_")}}
     base_fit = _with_held(fits[space.BASELINE], base)
@@ -266,8 +304,15 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                   "noise_rel": noise_level(trials)},
         "ranking": ranking,
         "cause": cause, "cause_reason": reason, "best_candidate": chosen,
-        "threshold": {"gap_threshold": settings.gap_threshold, "noise_floor": floor,
-                      "noise_multiple": settings.noise_multiple, "applied": threshold},
+        "threshold": {"gap_threshold": settings.gap_threshold,
+                      "noise_floor": verdict["noise_floor"],
+                      "noise_multiple": settings.noise_multiple,
+                      "applied": applied_threshold(settings.gap_threshold,
+                                                   settings.noise_multiple, verdict["noise_floor"]),
+                      "channels": {c: {**v, "applied": applied_threshold(
+                          settings.gap_threshold, settings.noise_multiple, v["noise_floor"])}
+                          for c, v in per_channel.items()}},
+        "decision_channels": list(scope), "scopes": verdicts,
         "alternatives": alternatives(chosen, ranking, settings.bic_margin),
         "shrinkage": shrink,
         "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
@@ -324,6 +369,31 @@ def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[st
     for t in cal:
         out[t.case.key] = out.get(t.case.key, 0.0) + weight[t.case.channel] * res[t.name].size
     return out
+
+
+def judge(verdicts: Mapping[str, Mapping[str, Any]], per_channel: Mapping[str, Mapping[str, float]],
+          gap_threshold: float, settings: Mapping[str, Any]) -> tuple[str, str, tuple[str, ...]]:
+    """(cause, reason, the channels decided on) from a report's ``scopes`` (``verdicts``) and
+    per-channel calibration gaps and noise floors: with ``gap_decision`` ``pooled`` the gap of
+    all channels together decides; with ``per_channel`` only the channels whose own gap exceeds
+    their own threshold (none of them: cause none), so that a channel without a gap does not
+    dilute one in the other. ``settings``: the report's (noise_multiple, bic_margin,
+    residual_fraction, gap_decision); ``gap_threshold`` apart, so that a sweep can vary it."""
+    k = settings["noise_multiple"]
+    limit = {c: applied_threshold(gap_threshold, k, v["noise_floor"])
+             for c, v in per_channel.items()}
+    scope = tuple(sorted(per_channel))
+    if settings["gap_decision"] == "per_channel":
+        scope = tuple(c for c in scope if per_channel[c]["gap"] > limit[c])
+        if not scope:
+            return space.BASELINE, "no channel's calibration gap above its threshold: " + ", ".join(
+                f"{c} {v['gap']:.4f} <= {limit[c]:.4f}" for c, v in per_channel.items()), scope
+    v = verdicts["+".join(scope)]
+    cause, reason = decide(v["gap"], v["best"], v["held"],
+                           applied_threshold(gap_threshold, k, v["noise_floor"]),
+                           settings["bic_margin"], settings["residual_fraction"])
+    return cause, (f"{'+'.join(scope)}: {reason}" if settings["gap_decision"] == "per_channel"
+                   else reason), scope
 
 
 def decide(gap_before: float, best: Mapping[str, Any] | None,
@@ -401,5 +471,6 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["DiagnosisSettings", "alternatives", "applied_threshold", "case_weights", "decide",
-           "diagnose", "emulators_from_library", "model_error", "noise_floor", "parsimonious"]
+__all__ = ["GAP_DECISIONS", "DiagnosisSettings", "alternatives", "applied_threshold",
+           "case_weights", "decide", "diagnose", "emulators_from_library", "judge", "model_error",
+           "noise_floor", "parsimonious"]

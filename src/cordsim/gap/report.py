@@ -54,7 +54,11 @@ def markdown(report: Mapping[str, Any]) -> str:
               f"floor of the calibration channels (over their peak) {th['noise_floor']:.4f}. "
               f"Gap threshold applied "
               f"{th['applied']:.4f} (gap_threshold {th['gap_threshold']}, noise_multiple "
-              f"{th['noise_multiple']} x the noise floor, whichever is larger).", "",
+              f"{th['noise_multiple']} x the noise floor, whichever is larger). "
+              f"Gap decision {report['settings']['gap_decision']}: per channel, the calibration "
+              "gap against its own threshold: " + ", ".join(
+                  f"{ch} {v['gap']:.4f} / {v['applied']:.4f}" for ch, v in th["channels"].items())
+              + f"; decided on: {', '.join(report['decision_channels']) or 'no channel'}.", "",
               "| case | CORA | ISO 18571 | peak exp. | peak model |", "|---|---|---|---|---|"]
     for case, m in report["where"]["cases"].items():
         lines.append(f"| {case} | {_f(m['cora'])} | {_f(m['iso18571'])} | "
