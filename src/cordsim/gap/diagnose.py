@@ -15,10 +15,10 @@
   as a gap by their noise alone); otherwise the best candidate by BIC among those that
   *resolve* the gap -- remove more of it than ``emulator_margin`` times their emulator's
   leave-one-out error, weighted over the calibration cases as the gap is (:func:`model_error`;
-  a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat its best resolved member by
-  ``pair_margin``, else the member is the candidate) -- when it beats the baseline by
-  ``bic_margin``, leaves at most ``residual_fraction`` of the calibration gap (or less than
-  the threshold) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
+  a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat
+  its best resolved member by ``pair_margin``, else the member is the candidate) -- when it
+  beats the baseline by ``bic_margin``, leaves at most ``residual_fraction`` of the calibration
+  gap (or less than the threshold) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
   still reported, as partial). With ``gap_decision: per_channel`` each channel's gap is held
   against its own threshold and all of this is read on the channels above it only
   (:func:`judge`; every subset's inputs are in the report's ``scopes``), so that a channel
