@@ -18,12 +18,12 @@
   a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat
   its best resolved member by ``pair_margin``, else the member is the candidate) -- when it
   beats the baseline by ``bic_margin``, leaves at most ``residual_fraction`` of the calibration
-  gap (or less than the threshold) and shrinks the held-out gap; else ``unexplained`` (the best candidate is
-  still reported, as partial). With ``gap_decision: per_channel`` each channel's gap is held
-  against its own threshold and all of this is read on the channels above it only
-  (:func:`judge`; every subset's inputs are in the report's ``scopes``), so that a channel
-  without a gap (an indentation curve that an impact effect does not move) does not dilute
-  the other's;
+  gap (or less than the threshold) and shrinks the held-out gap; else ``unexplained`` (the
+  best candidate is still reported, as partial). With ``gap_decision: per_channel`` each
+  channel's gap is held against its own threshold and all of this is read on the channels
+  above it only (:func:`judge`; every subset's inputs are in the report's ``scopes``), so
+  that a channel without a gap (an indentation curve that an impact effect does not move)
+  does not dilute the other's;
 * ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
   of the best candidate's (or below it), resolved or not: mechanisms these trials do not tell
   apart from the one named (reported, not decided on; pia tearing near its onset and cord
@@ -242,10 +242,11 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
             evaluated[name] = evaluate(name)
         return evaluated[name]
 
-    def scope_verdict(scope: tuple[str, ...]) -> dict[str, Any]:
+    def scope_verdict(scope: tuple[str, ...]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         """The decision's inputs with the gap read on the calibration (and held-out) trials
-        of the channels ``scope`` only: every model's misfit and emulator error there, the
-        best resolved candidate, the held-out gaps before and after the chosen model."""
+        of the channels ``scope`` only -- the best resolved candidate, the held-out gaps before
+        and after the chosen model -- and the ranking rows (every model's misfit and emulator
+        error there)."""
         cal_s = [t for t in cal if t.case.channel in scope]
         held_s = [t for t in held if t.case.channel in scope] or held
         gap = gap_split(cal_s, fits[space.BASELINE].residuals, sc)["total_rel_rms"]
@@ -273,21 +274,21 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         return {"channels": list(scope), "gap": gap, "noise_floor": noise_floor(trials, cal_s),
                 "best": None if best is None else
                 {k: best[k] for k in ("model", "delta_bic", "calibration_rel_rms")},
-                "chosen": chosen, "held": held_gaps, "_ranking": rows}
+                "chosen": chosen, "held": held_gaps}, rows
 
     base = evaluated[space.BASELINE]
     channels = sorted({t.case.channel for t in cal})
     scopes = ([tuple(channels)] if settings.gap_decision == "pooled" else
               [s for k in range(1, len(channels) + 1) for s in itertools.combinations(channels, k)])
-    verdicts = {"+".join(s): scope_verdict(s) for s in scopes}
+    verdicts, rankings = {}, {}
+    for s in scopes:
+        verdicts["+".join(s)], rankings["+".join(s)] = scope_verdict(s)
     per_channel = {c: {"gap": base["calibration"]["channels"][c]["rel_rms"],
                        "noise_floor": noise_floor(trials, [t for t in cal if t.case.channel == c])}
                    for c in channels}
     cause, reason, scope = judge(verdicts, per_channel, settings.gap_threshold, asdict(settings))
-    verdict = verdicts["+".join(scope or channels)]
-    ranking, chosen = verdict.pop("_ranking"), verdict["chosen"]
-    for v in verdicts.values():
-        v.pop("_ranking", None)
+    key = "+".join(scope or channels)
+    verdict, ranking, chosen = verdicts[key], rankings[key], verdicts[key]["chosen"]
     after = evaluated_for(chosen)
     shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
               "after": {k: v for k, v in after.items() if not k.startswith("_")}}

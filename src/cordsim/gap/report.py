@@ -55,10 +55,10 @@ def markdown(report: Mapping[str, Any]) -> str:
               f"Gap threshold applied "
               f"{th['applied']:.4f} (gap_threshold {th['gap_threshold']}, noise_multiple "
               f"{th['noise_multiple']} x the noise floor, whichever is larger). "
-              f"Gap decision {report['settings']['gap_decision']}: per channel, the calibration "
-              "gap against its own threshold: " + ", ".join(
+              "Calibration gap / its own threshold per channel: " + ", ".join(
                   f"{ch} {v['gap']:.4f} / {v['applied']:.4f}" for ch, v in th["channels"].items())
-              + f"; decided on: {', '.join(report['decision_channels']) or 'no channel'}.", "",
+              + f"; gap decision {report['settings']['gap_decision']}, read on: "
+              f"{', '.join(report['decision_channels']) or 'no channel (no gap)'}.", "",
               "| case | CORA | ISO 18571 | peak exp. | peak model |", "|---|---|---|---|---|"]
     for case, m in report["where"]["cases"].items():
         lines.append(f"| {case} | {_f(m['cora'])} | {_f(m['iso18571'])} | "
