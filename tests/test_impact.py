@@ -7,6 +7,7 @@ exactly the relaxed cord the pre-stretch stage produces (long-term factor 1)."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 from numba import set_num_threads
@@ -15,6 +16,7 @@ from cordsim.materials import build
 from cordsim.materials.uniaxial import uniaxial_response
 from cordsim.mesh import MeshSpec
 from cordsim.mesh import build as build_mesh
+from cordsim import impact_validation
 from cordsim.scenarios import impact, metrics
 from cordsim.scenarios.common import build_parts
 from cordsim.solver.boxmesh import box_mesh
@@ -162,7 +164,8 @@ def _fake_run(pellet, reading, compression, area, fraction):
     return xr.Dataset(attrs={"pellet": pellet, "reading": reading, "mesh_name": "m",
                              "max_transverse_compression": compression,
                              "max_area_reduction_cord": area,
-                             "cord_fraction_above_rate_threshold": fraction})
+                             "cord_fraction_above_rate_threshold": fraction,
+                             "model_fraction": 0.25})
 
 
 def test_reading_comparison_and_reproduction_rows():
@@ -175,7 +178,8 @@ def test_reading_comparison_and_reproduction_rows():
     rows = impact.reading_comparison(runs, paper)
     mean = {r["reading"]: r["project"] for r in rows if r["quantity"] == "mean_abs_rel_diff"}
     assert mean == pytest.approx({"overstress": 0.03 / 0.63 / 2, "normalized": 0.05})
-    rep = impact.reproduction_rows({"I_o": runs["I_o"]})
+    quality = pd.Series({"mesh": "m", "n_cord": 100, "n_pia": 20})
+    rep = impact_validation.reproduction_rows({"I_o": runs["I_o"]}, [], quality)
     by = {(r["quantity"], r["case"]): r for r in rep}
     assert by[("transverse_compression", "pellet_I")]["paper"] == 63.0  # data/paper/reported.csv
     assert by[("transverse_compression", "pellet_I")]["project"] == pytest.approx(60.0)

@@ -18,6 +18,7 @@ from cordsim.scenarios.impact import plan as impact_plan
 from cordsim.studies import (
     impact_run_resources,
     plan,
+    pia_area_rows,
     pia_summary,
     reproduction_rows,
     richardson_rows,
@@ -223,9 +224,26 @@ def test_pia_rows_without_a_bare_cord_model_say_so():
     rich = pd.DataFrame({"pellet": ["I"], "quantity": ["max_deformation_m"],
                          "max_mesh_difference": [0.01], "p": [2.0], "gci_fine21": [0.001],
                          "asymptotic": [True], **{f"mesh{k}": ["m"] for k in (1, 2, 3)}})
-    rows = {r["quantity"]: r for r in reproduction_rows(rich, no_bare, [])}
+    rows = {r["quantity"]: r for r in reproduction_rows(rich, no_bare, [], QUALITY)}
     reduction = rows["max_compression_reduction_by_pia"]
     assert math.isnan(reduction["project"]) and "no pia-free (0 mm) model" in reduction["note"]
+
+
+# mesh quality rows of the pia meshes (mm^3): pia 5 of 100 at 0.13 mm, 10 of 100 at 0.27 mm
+QUALITY = pd.DataFrame({"mesh": ["m13", "m27"], "volume_cord_mm3": [95.0, 90.0],
+                        "volume_pia_mm3": [5.0, 10.0], "volume_cord_exact_mm3": [95.0, 90.0],
+                        "volume_pia_exact_mm3": [4.9, 10.1]})
+
+
+def test_pia_area_rows_are_the_pia_share_of_each_thickness_mesh():
+    rows = {r["case"]: r for r in pia_area_rows(PIA, QUALITY)}
+    thin, thick = rows["impact_0.13_mm"], rows["impact_0.27_mm"]
+    assert (thin["paper"], thin["project"]) == (4.54, pytest.approx(5.0))
+    assert (thick["paper"], thick["project"]) == (9.53, pytest.approx(10.0))
+    assert "m27: pia volume / specimen volume (exact section: 10.1%)" in thick["note"]
+    without = {r["case"]: r for r in pia_area_rows(PIA[PIA["mesh"] != "m27"], QUALITY)}
+    assert math.isnan(without["impact_0.27_mm"]["project"])
+    assert without["impact_0.27_mm"]["note"] == "no 0.27 mm pia mesh in studies.pia.meshes"
 
 
 def test_reproduction_rows_fill_the_study_numbers_and_say_why_others_are_absent():
@@ -233,7 +251,7 @@ def test_reproduction_rows_fill_the_study_numbers_and_say_why_others_are_absent(
                          "max_mesh_difference": [0.01, 0.02], "p": [2.0, 1.5],
                          "gci_fine21": [0.001, 0.002], "asymptotic": [True, False],
                          **{f"mesh{k}": [f"m{k}"] * 2 for k in (1, 2, 3)}})
-    rows = {r["quantity"]: r for r in reproduction_rows(rich, PIA, [])}
+    rows = {r["quantity"]: r for r in reproduction_rows(rich, PIA, [], QUALITY)}
     mesh = rows["impact_mesh_difference_max"]
     assert mesh["project"] == pytest.approx(2.0) and mesh["paper"] == 1.5
     assert mesh["rel_diff"] == pytest.approx((2.0 - 1.5) / 1.5)
@@ -247,7 +265,7 @@ def test_reproduction_rows_fill_the_study_numbers_and_say_why_others_are_absent(
     # with digitised trials of pellet I (maxima 5 and 4.8 mm: mean 4.9 mm) the row is computed
     curves = [pd.DataFrame({"pellet": "I", "trial": k, "time": [0.0, 1e-3, 2e-3],
                             "displacement": [0.0, m, 0.0]}) for k, m in ((1, 5e-3), (2, 4.8e-3))]
-    rows = {r["quantity"]: r for r in reproduction_rows(rich, PIA, curves)}
+    rows = {r["quantity"]: r for r in reproduction_rows(rich, PIA, curves, QUALITY)}
     elastic = rows["max_deformation_elastic_pia_below_experiment"]
     assert elastic["project"] == pytest.approx(100 * (4.9e-3 - 4.0e-3) / 4.9e-3)
     assert elastic["paper"] == pytest.approx(100 * reported_value(

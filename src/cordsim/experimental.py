@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -127,3 +128,29 @@ def _parse(path: Path, name: str, row: int, text: str, kind: str) -> Any:
         )
     return int(value) if kind == "integer" else value
 
+
+
+# --- impact trials -----------------------------------------------------------------------------
+
+#: why an experiment-relative impact number is empty: no digitised trials (none ship)
+NEEDS_IMPACT_TRIALS = "needs digitised Persson (2009) trajectories in data/experimental/impact"
+
+
+def experimental_trials(curves: Sequence[pd.DataFrame]) -> dict[str, list[tuple[np.ndarray,
+                                                                                  np.ndarray]]]:
+    """Digitised impact trials (``read_curve(.., "impact")`` frames, SI) as (t, d) pairs by
+    pellet, from first contact (t >= 0)."""
+    out: dict[str, list] = {}
+    for df in curves:
+        t = df["time"].to_numpy(dtype=float)
+        d = df["displacement"].to_numpy(dtype=float)
+        out.setdefault(str(df["pellet"].iloc[0]), []).append((t[t >= 0], d[t >= 0]))
+    return out
+
+
+def experimental_max_deformation(curves: Sequence[pd.DataFrame]) -> dict[str, float]:
+    """Mean over trials of the maximum displacement, per pellet (``read_curve(.., "impact")``)."""
+    out: dict[str, list[float]] = {}
+    for df in curves:
+        out.setdefault(str(df["pellet"].iloc[0]), []).append(float(df["displacement"].max()))
+    return {p: float(np.mean(v)) for p, v in out.items()}

@@ -8,9 +8,10 @@
   ``I_velocity_min``, ``I_pia_t0.27``, ``I_pia_linear``).
 * :func:`richardson_rows`, :func:`velocity_rows`, :func:`pia_rows`: the study tables from the
   finished runs' attributes (each run's cost included);
-* :func:`reproduction_rows`: the rows of ``results/tables/reproduction.csv`` these studies fill;
-* :func:`run_trial` / :func:`experimental_trials`: pellet trajectories as (t, d) trials for the
-  paper's phase split and trial average (Fig. 3).
+* :func:`reproduction_rows`: the rows of ``results/tables/reproduction.csv`` these studies fill
+  (:func:`pia_area_rows`: the pia's share of the section of the pia study's meshes);
+* :func:`run_trial`: a run's pellet trajectory as a (t, d) trial for the paper's phase split and
+  trial average (Fig. 3; the digitised trials: :func:`cordsim.experimental.experimental_trials`).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import pandas as pd
 import xarray as xr
 
 from cordsim.analysis import gci, grid_size
+from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
 from cordsim.paper import reported_value
 from cordsim.reproduction import row
 from cordsim.scenarios.impact import sampled_contact_end
@@ -39,7 +41,6 @@ RESULT_ATTRS = ("max_deformation_m", "max_transverse_compression", "max_area_red
                 "pia_fraction_strain_ge_0.28", "pia_fraction_strain_ge_0.48")
 COST_ATTRS = ("n_elements", "relax_cycles", "relax_wall_time_s", "dynamic_cycles",
               "wall_time_s", "total_wall_time_s", "ns_per_element_cycle", "threads")
-_NEEDS_EXPERIMENT = "needs digitised Persson (2009) trajectories in data/experimental/impact"
 
 
 def _check(key: str, value: Any, ok: bool, allowed: str) -> None:
@@ -298,23 +299,44 @@ def pia_summary(table: pd.DataFrame) -> dict[str, float]:
             "linear_vs_ogden_deformation_mean": float(np.mean(linear)) if linear else math.nan}
 
 
-def experimental_max_deformation(curves: Sequence[pd.DataFrame]) -> dict[str, float]:
-    """Mean over trials of the maximum displacement, per pellet (``read_curve(.., "impact")``)."""
-    out: dict[str, list[float]] = {}
-    for df in curves:
-        out.setdefault(str(df["pellet"].iloc[0]), []).append(float(df["displacement"].max()))
-    return {p: float(np.mean(v)) for p, v in out.items()}
+#: the pia thicknesses (mm) whose share of the impact cross-section the paper reports
+PIA_AREA_CASES = {0.13: "impact_0.13_mm", 0.27: "impact_0.27_mm"}
+
+
+def pia_area_rows(pia: pd.DataFrame, quality: pd.DataFrame) -> list[dict[str, Any]]:
+    """The pia's share of the impact cross-section at 0.13 and 0.27 mm (%), from the mesh
+    quality rows (``quality``, one per mesh) of the pia study's meshes: the pia volume over the
+    specimen volume (the meshes are prismatic: volume shares are section shares)."""
+    rows = []
+    for thickness, case in PIA_AREA_CASES.items():
+        paper = round(100.0 * reported_value("pia_area_fraction", case), 9)
+        meshes = pia.loc[np.isclose(pia["pia_thickness_mm"], thickness), "mesh"]
+        q = quality[quality["mesh"].isin(set(meshes))]
+        if q.empty:
+            rows.append(row("pia_area_fraction", case, paper, math.nan, "%",
+                            f"no {thickness:g} mm pia mesh in studies.pia.meshes"))
+            continue
+        q = q.iloc[0]
+        share = q["volume_pia_mm3"] / (q["volume_pia_mm3"] + q["volume_cord_mm3"])
+        exact = q["volume_pia_exact_mm3"] / (q["volume_pia_exact_mm3"]
+                                             + q["volume_cord_exact_mm3"])
+        rows.append(row("pia_area_fraction", case, paper, 100.0 * share, "%",
+                        f"{q['mesh']}: pia volume / specimen volume (exact section: "
+                        f"{100 * exact:.3g}%)"))
+    return rows
 
 
 def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
-                      curves: Sequence[pd.DataFrame]) -> list[dict[str, Any]]:
+                      curves: Sequence[pd.DataFrame], quality: pd.DataFrame
+                      ) -> list[dict[str, Any]]:
     """The studies' rows of the reproduction table (paper values from data/paper/reported.csv,
-    in %): mesh difference, pia thickness spread, pia reduction, linear pia vs experiment, and
-    the Jannesar-parameter run the study does not include."""
+    in %): mesh difference, pia thickness spread, pia reduction, the pia's share of the section
+    (``quality``: the mesh quality rows of the pia study's meshes), linear pia vs experiment,
+    and the Jannesar-parameter run the study does not include."""
     def paper(quantity: str, case: str) -> float:
         return round(100.0 * reported_value(quantity, case), 9)
 
-    rows = []
+    rows = pia_area_rows(pia, quality)
     rd = richardson[richardson["quantity"] == "max_deformation_m"]
     meshes = ", ".join(sorted({str(m) for k in (1, 2, 3) for m in rd[f"mesh{k}"]}))
     verdict = ", ".join(f"pellet {r.pellet}: p = {r.p:.3g}, GCI {100 * r.gci_fine21:.3g}%, "
@@ -352,11 +374,11 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
                     paper("max_deformation_elastic_pia_below_experiment", "mean"),
                     100 * float(np.mean(below)) if below else math.nan, "%",
                     f"mean over pellets with trials; {model_note}" if below
-                    else f"{_NEEDS_EXPERIMENT}; {model_note}"))
+                    else f"{NEEDS_IMPACT_TRIALS}; {model_note}"))
     rows.append(row("max_deformation_jannesar_params_below_experiment", "mean",
                     paper("max_deformation_jannesar_params_below_experiment", "mean"), math.nan,
                     "%", "not run: the Jannesar et al. (2018) first-order Ogden QLV parameter "
-                    f"set is not part of the study; also {_NEEDS_EXPERIMENT}"))
+                    f"set is not part of the study; also {NEEDS_IMPACT_TRIALS}"))
     return rows
 
 
@@ -367,15 +389,3 @@ def run_trial(ds: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
     pellet leaving the cord (the part the paper's phase split is defined on)."""
     k = sampled_contact_end(ds) + 1
     return ds.time_sampled.values[:k], ds.pellet_displacement_sampled.values[:k]
-
-
-def experimental_trials(curves: Sequence[pd.DataFrame]) -> dict[str, list[tuple[np.ndarray,
-                                                                                  np.ndarray]]]:
-    """Digitised trials (``read_curve(.., "impact")`` frames, SI) by pellet, from first contact
-    (t >= 0)."""
-    out: dict[str, list] = {}
-    for df in curves:
-        t = df["time"].to_numpy(dtype=float)
-        d = df["displacement"].to_numpy(dtype=float)
-        out.setdefault(str(df["pellet"].iloc[0]), []).append((t[t >= 0], d[t >= 0]))
-    return out

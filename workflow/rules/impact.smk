@@ -3,7 +3,7 @@
 # each starts from a relaxed pre-stretched state that every run of the same mesh, materials and
 # relaxation settings shares (rule impact_relax); then the runs table (results, cost), the QLV
 # reading comparison, Figs 7-9, 12, 13 and this case's reproduction rows (from the default
-# reading).
+# reading, the digitised trials where present and the impact mesh's element counts).
 
 import os
 
@@ -135,6 +135,8 @@ rule impact_qlv_reading:
 rule impact_reproduction:
     input:
         runs=IMP_DEFAULT_NC,
+        curves=IMP_CURVES,
+        mesh_quality=f"results/meshes/quality/{IMP['mesh']}.csv",
         paper="data/paper/reported.csv",
     output:
         "results/tables/reproduction/impact.csv",

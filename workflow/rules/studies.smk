@@ -113,6 +113,8 @@ rule study_reproduction:
     input:
         richardson="results/tables/richardson.csv",
         pia="results/tables/pia_study.csv",
+        pia_meshes=expand("results/meshes/quality/{mesh}.csv",
+                          mesh=sorted({IMP_RUNS[run]["mesh"] for run in STUDY.run_names("pia")})),
         curves=STUDY_CURVES,
         paper="data/paper/reported.csv",
     output:

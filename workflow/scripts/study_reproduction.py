@@ -10,6 +10,8 @@ from cordsim.studies import reproduction_rows
 log = script_logging(snakemake.log[0])
 inp = snakemake.input
 curves = [read_curve(path, "impact") for path in inp.curves]
-df = table(reproduction_rows(pd.read_csv(inp.richardson), pd.read_csv(inp.pia), curves))
+quality = pd.concat([pd.read_csv(path) for path in inp.pia_meshes], ignore_index=True)
+df = table(reproduction_rows(pd.read_csv(inp.richardson), pd.read_csv(inp.pia), curves,
+                             quality))
 write_csv(df, snakemake.output[0])
 log.info("wrote %s\n%s", snakemake.output[0], df.to_string(index=False))

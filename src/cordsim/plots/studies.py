@@ -27,7 +27,8 @@ import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from cordsim.analysis import average_trials  # noqa: E402
-from cordsim.studies import experimental_trials, run_trial  # noqa: E402
+from cordsim.experimental import experimental_trials  # noqa: E402
+from cordsim.studies import run_trial  # noqa: E402
 
 Members = Mapping[str, Sequence[Sequence[str]]]
 PHASE_COLORS = {"loading": "tab:blue", "rebound": "tab:orange", "unloading": "tab:green"}

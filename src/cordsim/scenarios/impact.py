@@ -43,8 +43,6 @@ import xarray as xr
 from cordsim.analysis import split_phases
 from cordsim.analysis.volume_fraction import fraction_at_or_above
 from cordsim.mesh.spec import MeshSpec
-from cordsim.paper import reported_value
-from cordsim.reproduction import row
 from cordsim.scenarios import metrics
 from cordsim.scenarios.common import build_parts, full_model_factor, model_fraction, symmetry_bcs
 from cordsim.solver.contact import ContactPair
@@ -701,34 +699,3 @@ def phases(ds: xr.Dataset):
         raise ValueError(f"impact: pellet {ds.attrs['pellet']}: the trajectory to "
                          f"{1e3 * ds.time_sampled.values[k - 1]:.3g} ms has no complete "
                          f"unloading; increase end_time_ms ({err})") from err
-
-
-#: what a digitised experiment would add (data/experimental/impact): none ships
-_NEEDS_EXPERIMENT = "needs digitised Persson (2009) trajectories in data/experimental/impact"
-
-
-def _percent(fraction: float) -> float:
-    """A reported fraction back in % as printed (27.4, not 27.399999999999995)."""
-    return round(100.0 * fraction, 9)
-
-
-def reproduction_rows(runs: Mapping[str, xr.Dataset]) -> list[dict[str, Any]]:
-    """This case's rows of results/tables/reproduction.csv from the default-reading runs (one
-    per pellet): compressions, area reductions and cord rate fractions in %, the mean fraction
-    when all three pellets ran, and the experiment-relative rows left empty with the reason."""
-    rows, fractions = [], []
-    for ds in sorted(runs.values(), key=lambda d: d.attrs["pellet"]):
-        case = f"pellet_{ds.attrs['pellet']}"
-        note = f"{ds.attrs['mesh_name']}, QLV {ds.attrs['reading']}"
-        for quantity, attr in REPORTED.items():
-            rows.append(row(quantity, case, _percent(reported_value(quantity, case)),
-                            100 * float(ds.attrs[attr]), "%", note))
-        fractions.append(float(ds.attrs["cord_fraction_above_rate_threshold"]))
-        rows.append(row("max_deformation_rel_diff", case,
-                        _percent(reported_value("max_deformation_rel_diff", case)), math.nan, "%",
-                        _NEEDS_EXPERIMENT))
-    if len(fractions) == len(PAPER_PELLETS):
-        quantity = "cord_volume_fraction_above_77.22_per_s"
-        rows.append(row(quantity, "mean", _percent(reported_value(quantity, "mean")),
-                        100 * float(np.mean(fractions)), "%", "mean of pellets I-III"))
-    return rows
