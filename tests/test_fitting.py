@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import xarray as xr
 import pytest
 from scipy.integrate import quad
 
@@ -73,6 +74,26 @@ def test_r_squared_and_rmse_by_hand():
     assert f.r_squared(y, y) == 1.0
 
 
+def test_pooled_r_squared_and_curve_change_by_hand():
+    """Two curves fitted by a model that is exact on one and 10% low on the other: the pooled
+    R^2 is 1 - RSS / TSS over all six points about their common mean (hand-computed), and the
+    largest curve change is 10% of that curve's peak."""
+    def response(spec, rate, final, n_steps):  # stress = -k * rate * strain (a toy law)
+        e = np.linspace(0.0, final, 11)
+        return xr.Dataset({"engineering_strain": ("p", e),
+                           "nominal_stress": ("p", spec["k"] * rate * e)})
+
+    strain = np.array([-0.1, -0.2, -0.3])
+    curves = [f.Curve(1.0, strain, strain, "a"), f.Curve(2.0, strain, 2 * strain, "b")]
+    exact, low = {"k": 1.0}, {"k": 0.9}
+    assert f.pooled_r_squared(response, exact, curves, 10) == pytest.approx(1.0)
+    y = np.concatenate([strain, 2 * strain])
+    m = np.concatenate([0.9 * strain, 1.8 * strain])
+    rss, tss = np.sum((y - m) ** 2), np.sum((y - y.mean()) ** 2)  # 0.0070, 0.1750
+    assert f.pooled_r_squared(response, low, curves, 10) == pytest.approx(1 - rss / tss)
+    assert f.curve_change(response, exact, low, curves, 10) == pytest.approx(0.1)
+
+
 def test_parametrisation_keeps_paper_constraints_everywhere_in_the_box():
     lo, hi = f.CordParameters.bounds(BOUNDS)
     rng = np.random.default_rng(0)
@@ -130,6 +151,9 @@ def test_noise_free_recovery_of_table1(reading):
              "beta1": 2.0, "beta2": 13.0, "beta3": 406.0}
     assert res.params == pytest.approx(truth, rel=5e-3)
     assert min(c["r2"] for c in res.curves) > 0.99999
+    assert res.r2_overall > 0.99999
+    # converged by the paper's rule (curves change < 0.5%), by orders of magnitude
+    assert res.convergence_curve_change < 1e-4
 
 
 def test_recovery_from_noisy_virtual_curves_through_the_schema(tmp_path):
@@ -290,7 +314,8 @@ def test_figures_say_when_data_are_virtual(source):
 
 
 def test_table1_puts_fit_beside_paper_truth_and_source():
-    fit = {"params": {"mu": 220.0, "alpha": 7.52}, "curves": [
+    fit = {"params": {"mu": 220.0, "alpha": 7.52}, "r2_overall": 0.985,
+           "convergence_curve_change": 1e-5, "curves": [
         {"strain_rate_per_s": 0.32, "r2": 0.99, "rmse_Pa": 900.0, "source": "virtual"},
         {"strain_rate_per_s": 2.83, "r2": 0.98, "rmse_Pa": 1100.0, "source": "virtual"}]}
     t = f.comparison_table({"cord": fit}, {"cord": CORD}).set_index(["quantity", "case"])
@@ -301,6 +326,9 @@ def test_table1_puts_fit_beside_paper_truth_and_source():
     rmse = t.loc[("rmse_mean", "all_curves")]
     assert (rmse["paper"], rmse["fitted"]) == (1010.0, 1000.0)  # paper 1.01 kPa, mean of ours
     assert t.loc[("r2_min", "all_curves"), "paper"] == 0.976
+    assert tuple(t.loc[("r2_overall", "all_curves"), ["paper", "fitted"]]) == (0.98, 0.985)
+    converged = t.loc[("convergence_curve_change", "all_curves")]
+    assert (converged["paper"], converged["fitted"]) == (0.005, 1e-5)
     real = f.comparison_table({"cord": {**fit, "curves": [
         {**c, "source": "j.csv"} for c in fit["curves"]]}}, {})
     assert real["truth"].isna().all() and (real["source"] == "j.csv").all()
@@ -351,6 +379,8 @@ def test_reproduction_rows_summarise_table1():
         ("cord", "r2", "rate_77.22_per_s", None, 0.998, "1", "virtual"),
         ("cord", "rmse", "rate_0.32_per_s", None, 200.0, "Pa", "virtual"),
         ("cord", "rmse", "rate_77.22_per_s", None, 400.0, "Pa", "virtual"),
+        ("cord", "r2_overall", "all_curves", 0.98, 0.996, "1", "virtual"),
+        ("cord", "convergence_curve_change", "all_curves", 0.005, 2e-5, "1", "virtual"),
         ("pia", "rmse", "rate_0.05_per_s", None, 3000.0, "Pa", "virtual"),
     ], columns=["part", "quantity", "case", "paper", "fitted", "unit", "source"])
     rows = {(r["quantity"], r["case"]): r for r in reproduction_rows(table1)}
@@ -359,6 +389,11 @@ def test_reproduction_rows_summarise_table1():
     assert rows[("cord_fit_rmse_mean", "cord_all_rates")]["project"] == pytest.approx(0.3)
     assert rows[("cord_fit_rmse_mean", "cord_all_rates")]["paper"] == pytest.approx(1.01)
     assert rows[("pia_fit_rmse", "pia_0.05_per_s")]["project"] == pytest.approx(3.0)
+    overall = rows[("cord_fit_r2_overall", "cord_all_rates")]
+    assert (overall["paper"], overall["project"]) == (0.98, 0.996)
+    assert "mean of the per-rate values: 0.994" in overall["note"]
+    converged = rows[("fit_convergence_curve_difference", "cord_all_rates")]
+    assert converged["paper"] == 0.5 and converged["project"] == pytest.approx(2e-3)
     assert rows[("table1_mu", "cord")]["rel_diff"] == pytest.approx(1 / 209)
     assert "not identifiable" in rows[("table1_G1", "cord")]["note"]
     assert all("virtual curves" in r["note"] for r in rows.values())

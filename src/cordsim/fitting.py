@@ -245,6 +245,8 @@ class FitResult:
     coordinate_std: dict[str, float] = field(default_factory=dict)
     table1_by_reading: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     equivalent_other_reading: dict[str, Any] = field(default_factory=dict)
+    r2_overall: float | None = None  # cord: all rates together (pooled_r_squared)
+    convergence_curve_change: float | None = None  # cord: see fit_cord
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (the workflow's ``results/fits/<part>.json``)."""
@@ -263,6 +265,24 @@ def curve_metrics(response: ResponseFn, spec: Mapping[str, Any], curves: Sequenc
     return out
 
 
+def pooled_r_squared(response: ResponseFn, spec: Mapping[str, Any], curves: Sequence[Curve],
+                     n_steps: int) -> float:
+    """R^2 (Eq. 6) of ``spec`` on all curves together: ``1 - RSS/TSS`` over every point, TSS
+    about the mean of all points (the paper's overall R^2 = 0.98 beside its per-rate range)."""
+    y = np.concatenate([c.stress for c in curves])
+    model = np.concatenate([model_stress(response, spec, c, n_steps) for c in curves])
+    return r_squared(y, model)
+
+
+def curve_change(response: ResponseFn, spec_a: Mapping[str, Any], spec_b: Mapping[str, Any],
+                 curves: Sequence[Curve], n_steps: int) -> float:
+    """Largest difference between the model curves of two specs on ``curves``, as a fraction
+    of each curve's peak |stress| (the paper's fit convergence measure, < 0.5%)."""
+    return float(max(np.max(np.abs(model_stress(response, spec_a, c, n_steps)
+                                   - model_stress(response, spec_b, c, n_steps)))
+                     / np.max(np.abs(c.stress)) for c in curves))
+
+
 def reading_metrics(response: ResponseFn, spec: Mapping[str, Any], curves: Sequence[Curve],
                     n_steps: int) -> dict[str, list[dict[str, Any]]]:
     """R^2 and RMSE on ``curves`` of ``spec``'s numbers (Table 1 as printed) read in each QLV
@@ -272,6 +292,10 @@ def reading_metrics(response: ResponseFn, spec: Mapping[str, Any], curves: Seque
     return {reading: curve_metrics(response, {**spec, "viscoelastic": {**visco, "reading": reading}},
                                    curves, n_steps)
             for reading in READINGS}
+
+
+#: least_squares tolerances of the convergence check (the fit itself uses SciPy's 1e-8)
+TIGHT_TOLERANCE = 1e-12
 
 
 def fit_cord(curves: Sequence[Curve], template: Mapping[str, Any], *,
@@ -317,13 +341,19 @@ def fit_cord(curves: Sequence[Curve], template: Mapping[str, Any], *,
     theta0 = np.clip(theta0, lo + 1e-9, hi - 1e-9)
     s2 = least_squares(residuals, theta0, bounds=(lo, hi), x_scale="jac", max_nfev=max_nfev)
     spec = spec_of(s2.x)
+    # LS-OPT stopped when the curves changed by < 0.5%; our convergence in the same terms: how
+    # far the curves move when the optimiser goes on from its answer with tolerances 10^4 tighter
+    on = least_squares(residuals, s2.x, bounds=(lo, hi), x_scale="jac", max_nfev=max_nfev,
+                       ftol=TIGHT_TOLERANCE, xtol=TIGHT_TOLERANCE, gtol=TIGHT_TOLERANCE)
     corr, rel = _identifiability(s2, CordParameters.coordinates)
     other = next(r for r in READINGS if r != reading)
     return FitResult("cord", CordParameters.decode(s2.x), spec,
                      curve_metrics(response, spec, curves, n_steps), bool(s2.success),
                      str(s2.message), int(s1.nfev + s2.nfev), stage1, corr, rel,
                      reading_metrics(response, template, curves, n_steps),
-                     convert_reading(spec, other))
+                     convert_reading(spec, other),
+                     pooled_r_squared(response, spec, curves, n_steps),
+                     curve_change(response, spec, spec_of(on.x), curves, n_steps))
 
 
 def fit_pia(curves: Sequence[Curve], template: Mapping[str, Any], *, initial_alpha: float,
@@ -440,7 +470,10 @@ def comparison_table(fits: Mapping[str, Mapping[str, Any]],
         if part == "cord":
             reported = {("r2_min", "1"): ("cord_fit_r2_min", min(r2)),
                         ("r2_max", "1"): ("cord_fit_r2_max", max(r2)),
-                        ("rmse_mean", "Pa"): ("cord_fit_rmse_mean", mean_rmse)}
+                        ("r2_overall", "1"): ("cord_fit_r2_overall", fit["r2_overall"]),
+                        ("rmse_mean", "Pa"): ("cord_fit_rmse_mean", mean_rmse),
+                        ("convergence_curve_change", "1"): ("fit_convergence_curve_difference",
+                                                            fit["convergence_curve_change"])}
         else:
             reported = {("rmse_mean", "Pa"): ("pia_fit_rmse", mean_rmse)}
         case = "cord_all_rates" if part == "cord" else "pia_0.05_per_s"
@@ -488,9 +521,20 @@ def reproduction_rows(table1: pd.DataFrame, paper_dir: str | Path | None = None)
             float(r2.min()), "1", note("cord")),
         row("cord_fit_r2_max", "cord_all_rates", reported("cord_fit_r2_max", "cord_all_rates"),
             float(r2.max()), "1", note("cord")),
+        row("cord_fit_r2_overall", "cord_all_rates",
+            reported("cord_fit_r2_overall", "cord_all_rates"),
+            float(values("cord", "r2_overall").iloc[0]), "1",
+            f"{note('cord')}; over all rates' points together (mean of the per-rate values: "
+            f"{r2.mean():.4g})"),
         row("cord_fit_rmse_mean", "cord_all_rates",
             reported("cord_fit_rmse_mean", "cord_all_rates") / 1e3, float(rmse_cord.mean()) / 1e3,
             "kPa", note("cord")),
+        row("fit_convergence_curve_difference", "cord_all_rates",
+            100 * reported("fit_convergence_curve_difference", "cord_all_rates"),
+            100 * float(values("cord", "convergence_curve_change").iloc[0]), "%",
+            f"{note('cord')}; largest change of the fitted curves (share of each curve's peak) "
+            f"when the optimiser goes on from its answer with tolerances {TIGHT_TOLERANCE:g} "
+            "(the paper: LS-OPT's stopping rule)"),
         row("pia_fit_rmse", "pia_0.05_per_s", reported("pia_fit_rmse", "pia_0.05_per_s") / 1e3,
             float(rmse_pia.mean()) / 1e3, "kPa", note("pia")),
     ]
