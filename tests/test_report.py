@@ -196,7 +196,7 @@ def test_complete_adds_every_reported_number_no_stage_wrote_with_the_reason():
     added = out.iloc[2:].set_index("unit")
     assert added.loc["ms", "quantity"] == "unloading_duration_shortfall"
     assert added.loc["ms", "paper"] == 5.2 and pd.isna(added.loc["ms", "project"])
-    assert added.loc["ms", "note"] == "not computed by any stage of this workflow"
+    assert added.loc["ms", "note"] == "not computed by any stage in this configuration"
     assert added.loc["%", "note"].startswith("quoted by the paper from the literature")
     assert complete(out, reported).equals(out)  # nothing left to add
 

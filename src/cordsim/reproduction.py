@@ -56,7 +56,7 @@ def complete(df: pd.DataFrame, reported: pd.DataFrame) -> pd.DataFrame:
     """``df`` plus one row per (quantity, case, unit) of ``reported`` (data/paper/reported.csv,
     ``cordsim.paper.load_table("reported")``) that no stage wrote: the paper's value as printed,
     no project value, and why (a number the paper quotes from the literature or the experiment,
-    or one no stage of the workflow computes)."""
+    or one no stage computes in this configuration: a pellet or rate it does not run)."""
     have = set(zip(df["quantity"], df["case"], df["unit"]))
     rows = []
     for r in reported.itertuples():
@@ -64,6 +64,6 @@ def complete(df: pd.DataFrame, reported: pd.DataFrame) -> pd.DataFrame:
             continue
         why = ("quoted by the paper from the literature or the experiment, not a model result"
                if r.quantity.startswith(QUOTED_PREFIXES)
-               else "not computed by any stage of this workflow")
+               else "not computed by any stage in this configuration")
         rows.append(row(r.quantity, r.case, float(r.value), math.nan, r.unit, why))
     return pd.concat([df, table(rows)], ignore_index=True) if rows else df

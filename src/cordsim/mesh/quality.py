@@ -11,8 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from cordsim.mesh import ellipse, hexgeom
 from cordsim.mesh.model import Mesh
 from cordsim.mesh.spec import MeshSpec
