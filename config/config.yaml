@@ -127,7 +127,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   subcycle: 1                  # 1: off. N > 1: cord elements away from the pia step N x the pia's
                                # step (an option; its effect is measured in docs/performance.md)
   end_at: end_time             # end_time | max_deformation (stop one field interval after the
-                               # pellet turns back: all a mesh-convergence run needs)
+                               # pellet turns back: all a mesh-convergence run needs) |
+                               # separation (stop just after the pellet leaves the cord)
 
 # The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
 studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in
@@ -143,10 +144,15 @@ studies:                       # issue 8: the impact studies, every pellet of im
                                # within 0.13% of the unsubcycled runs (docs/performance.md)
   velocity:                    # Fig. 11: each pellet at the paper's velocity table values
     levels: [min, average, max]   # columns of data/paper/velocities.csv
+    impact:                    # every output of these runs (Figs 3, 11: the trajectory to
+      end_at: separation       # separation; the maxima) is complete when the pellet leaves
   pia:                         # paper: thickness 0, 0.13, 0.20, 0.27 mm and a linear elastic pia
     meshes: [impact_h0.8_t0_quarter, impact_h0.8_t0.13_quarter, impact_h0.8_t0.2_quarter,
              impact_h0.8_t0.27_quarter]
     linear_material: pia_linear   # materials entry replacing the Ogden pia on impact.mesh
+    impact:                    # likewise (Fig. 10: maxima and the pia strain distribution);
+      end_at: separation       # the 0.13 mm member is then a run of its own, not the
+                               # validation run (which goes on to impact.end_time_ms for Figs 7-9)
 
 # Figures 1-2 take their meshes and rigid bodies from the indentation and impact sections.
 figures:

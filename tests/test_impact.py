@@ -319,8 +319,67 @@ def test_run_ended_past_max_deformation_keeps_its_peaks(through_separation, mesh
     assert short.attrs["setting_end_at"] == "max_deformation"
     assert not short.attrs["pellet_separated"]
     with pytest.raises(ValueError, match="end_at = 'peak' is out of range; allowed: end_time, "
-                                         "max_deformation"):
+                                         "max_deformation, separation"):
         impact.ImpactSettings(end_at="peak")
+
+
+def test_run_ended_past_separation_keeps_every_contact_output(through_separation, mesh,
+                                                              materials):
+    """``end_at: separation`` ends the same run just after the pellet leaves the cord: the full
+    run's prefix, bit for bit, so every output the contact defines -- the peaks, the phase
+    durations, the contact-window strain rate and its volume fraction -- is the full run's
+    exactly, and the 4,500 Hz trajectory reaches past the separation. Maxima over the whole
+    record (energy errors, the whole-run strain rates, the principal strains behind the pia
+    strain fractions) are the contact's only: not compared."""
+    settings, full = through_separation
+    short_settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3,
+                                           end_at="separation")
+    short = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), short_settings)
+    n = short.sizes["time"]
+    np.testing.assert_array_equal(short.pellet_displacement.values,
+                                  full.pellet_displacement.values[:n])
+    np.testing.assert_array_equal(short.max_contact_strain_rate.values,
+                                  full.max_contact_strain_rate.values)
+    np.testing.assert_array_equal(short.displacement_at_max_compression.values,
+                                  full.displacement_at_max_compression.values)
+    whole_record = {"max_energy_balance_error_J", "max_system_energy_error_rel",
+                    "cord_fraction_above_rate_threshold_whole_run",
+                    "cord_fraction_above_rate_threshold_instantaneous"}
+    outputs = [k for k in full.attrs if k.startswith(("max_", "peak_", "cord_"))
+               or k.endswith("_duration_s") or k == "rate_window_end_s"]
+    outputs = sorted(set(outputs) - whole_record)
+    assert {"unloading_duration_s", "max_deformation_m", "max_area_reduction_cord",
+            "cord_fraction_above_rate_threshold", "rate_window_end_s"} <= set(outputs)
+    for key in outputs:
+        assert short.attrs[key] == full.attrs[key], key
+    # the end: a margin past the last contact row (this contact ends without chatter)
+    force, t = full.contact_force.values[:, 0, 1], full.time.values
+    turned = np.flatnonzero((force != 0) & (full.body_velocity.values[:, 0, 1] > 0))[0]
+    last = turned + np.flatnonzero(force[turned:] == 0)[0] - 1
+    margin = impact.separation_margin(short_settings)
+    assert margin == 2 / 4500
+    assert t[n - 1] >= t[last] + margin > t[n - 2]
+    assert short.attrs["pellet_separated"]
+    assert impact.sampled_contact_end(short) < short.sizes["time_sampled"] - 1
+    assert short.attrs["dynamic_cycles"] < full.attrs["dynamic_cycles"]
+
+
+def test_separation_sensor_waits_out_a_chattering_contact():
+    """Rows every 10 us: in contact moving in to 1 ms, turned back (moving out) in contact to
+    2 ms, then the contact chatters (lost 2.00-2.05 ms, back 2.05-2.10 ms) and ends for good at
+    2.10 ms. With a 0.2 ms margin the sensor fires at the first force-free row at or past 2.29
+    ms (the last contact row, 2.09 ms, + 0.2 ms), not 0.2 ms after the first loss."""
+    stop = impact.past_separation(0.2e-3)
+    fired = None
+    for k in range(400):
+        t = 1e-5 * k
+        contact = t < 2.0e-3 - 1e-9 or 2.05e-3 - 1e-9 < t < 2.1e-3 - 1e-9
+        row = {"time": t, "contact_force": [[0.0, 1.0 if contact else 0.0, 0.0]],
+               "body_velocity": [[0.0, -1.0 if t < 1e-3 else 1.0, 0.0]]}
+        if stop(row):
+            fired = t
+            break
+    assert fired == pytest.approx(2.29e-3, abs=1e-12)
 
 
 def test_restored_relaxation_is_the_relaxed_run_bit_for_bit(mesh):

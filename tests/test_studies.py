@@ -88,6 +88,23 @@ def test_convergence_overrides_apply_to_the_whole_triplet_only(config):
     for _, run in sp.members["mesh_convergence"]["II"]:
         assert sp.runs[run]["section"] == {**base, **overrides}
     assert sp.runs["II_velocity_max"]["section"]["end_at"] == base["end_at"] == "end_time"
+
+
+def test_velocity_and_pia_overrides_end_their_runs_at_separation(config):
+    """With ``end_at: separation`` on the velocity and pia studies every run of theirs ends there,
+    the 0.13 mm Ogden pia member included: no longer the validation run, it is a run of its own
+    (the validation run goes on to end_time for Figs 7-9); the convergence runs keep theirs."""
+    ends = {"impact": {"end_at": "separation"}}
+    studies = {**STUDIES, "velocity": {**STUDIES["velocity"], **ends},
+               "pia": {**STUDIES["pia"], **ends}}
+    validation, sp = _plan(config, studies)
+    assert ("t0.13", "II_pia_t0.13") in sp.members["pia"]["II"]
+    assert "II_pia_t0.13" in sp.runs and "II_pia_t0.13" not in validation
+    for study in ("velocity", "pia"):
+        for run in sp.run_names(study):
+            assert sp.runs[run]["section"]["end_at"] == "separation", run
+    assert all(sp.runs[run]["section"]["end_at"] == "end_time"
+               for run in sp.run_names("mesh_convergence") if run in sp.runs)
     assert len(sp.runs) == 30  # the three 0.8 mm members are new runs
 
 

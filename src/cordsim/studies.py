@@ -31,6 +31,8 @@ from cordsim.paper import reported_value
 from cordsim.reproduction import row
 from cordsim.scenarios.impact import sampled_contact_end
 
+#: the studies of the ``studies:`` config section
+STUDY_NAMES = ("mesh_convergence", "velocity", "pia")
 #: the paper's velocity table columns (data/paper/velocities.csv), by level
 VELOCITY_LEVELS = {"min": "min_m_s", "average": "average_m_s", "max": "max_m_s"}
 #: run attributes the convergence study extrapolates (the paper: maximum deformation)
@@ -76,7 +78,8 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     _check("reading", reading, bool(base), f"a reading of the validation runs "
            f"{sorted({s['reading'] for s in validation.values()})}")
     conv = studies["mesh_convergence"]["meshes"]
-    conv_section = dict(studies["mesh_convergence"].get("impact", {}))
+    # each study's ``impact:`` overrides (an earlier end, subcycling), on all its runs alike
+    section = {study: dict(studies[study].get("impact", {})) for study in STUDY_NAMES}
     pia_meshes = studies["pia"]["meshes"]
     for key, names in (("mesh_convergence.meshes", conv), ("pia.meshes", pia_meshes)):
         for name in names:
@@ -98,8 +101,7 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     known = {_key(spec): name for name, spec in validation.items()}
     runs: dict[str, dict[str, Any]] = {}
     pia: dict[str, dict[str, Any]] = {}
-    members: dict[str, dict[str, list[tuple[str, str]]]] = {
-        "mesh_convergence": {}, "velocity": {}, "pia": {}}
+    members: dict[str, dict[str, list[tuple[str, str]]]] = {study: {} for study in STUDY_NAMES}
 
     def add(study: str, pellet: str, variant: str, spec: dict[str, Any]) -> None:
         name = known.setdefault(_key(spec), f"{pellet}_{study.split('_')[0]}_{variant}")
@@ -112,14 +114,16 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     for pellet, (_, spec) in sorted(base.items()):
         for mesh in conv:
             add("mesh_convergence", pellet, f"h{meshes[mesh]['element_size_mm']:g}",
-                _variant(spec, mesh=mesh, meshes=meshes, section=conv_section))
+                _variant(spec, mesh=mesh, meshes=meshes, section=section["mesh_convergence"]))
         for level in levels:
             add("velocity", pellet, level, _variant(
-                spec, velocity=float(by_pellet.loc[pellet, VELOCITY_LEVELS[level]]), meshes=meshes))
+                spec, velocity=float(by_pellet.loc[pellet, VELOCITY_LEVELS[level]]), meshes=meshes,
+                section=section["velocity"]))
         for mesh in pia_meshes:
             add("pia", pellet, f"t{meshes[mesh]['pia_thickness_mm']:g}",
-                _variant(spec, mesh=mesh, meshes=meshes))
-        add("pia", pellet, "linear", _variant(spec, pia=dict(materials[linear]), meshes=meshes))
+                _variant(spec, mesh=mesh, meshes=meshes, section=section["pia"]))
+        add("pia", pellet, "linear", _variant(spec, pia=dict(materials[linear]), meshes=meshes,
+                                              section=section["pia"]))
     return StudyPlan(runs, members, pia)
 
 

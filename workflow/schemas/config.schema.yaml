@@ -8,6 +8,13 @@ additionalProperties: false
 required: [materials, meshes, single_element, fitting, indentation, impact, figures, gap, studies]
 
 $defs:
+  study_impact:
+    type: object
+    additionalProperties: false
+    description: impact keys a study's runs override, on every run of the study alike
+    properties:
+      end_at: {enum: [end_time, max_deformation, separation]}
+      subcycle: {type: integer, minimum: 1, maximum: 64}
   positive: {type: number, exclusiveMinimum: 0}
   prony_term:
     type: object
@@ -266,7 +273,7 @@ properties:
       strain_rate_interval_us: {type: number, exclusiveMinimum: 0, maximum: 500000}
       max_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
       subcycle: {type: integer, minimum: 1, maximum: 64}
-      end_at: {enum: [end_time, max_deformation]}
+      end_at: {enum: [end_time, max_deformation, separation]}
   figures:
     type: object
     additionalProperties: false
@@ -507,13 +514,7 @@ properties:
             description: three impact meshes, fine to coarse
           safety_factor: {type: number, minimum: 1, maximum: 3}
           asymptotic_tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-          impact:
-            type: object
-            additionalProperties: false
-            description: impact keys the convergence runs override, on every mesh alike
-            properties:
-              end_at: {enum: [end_time, max_deformation]}
-              subcycle: {type: integer, minimum: 1, maximum: 64}
+          impact: {$ref: "#/$defs/study_impact"}
       velocity:
         type: object
         additionalProperties: false
@@ -524,6 +525,7 @@ properties:
             minItems: 1
             uniqueItems: true
             items: {enum: [min, average, max]}
+          impact: {$ref: "#/$defs/study_impact"}
       pia:
         type: object
         additionalProperties: false
@@ -535,3 +537,4 @@ properties:
             uniqueItems: true
             items: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           linear_material: {enum: [pia_linear]}
+          impact: {$ref: "#/$defs/study_impact"}

@@ -6,7 +6,8 @@ node set and relaxed -- the experiment's 60 s wait, longer than every Prony time
 relaxed equilibrium (:func:`cordsim.solver.relax.relax`, all histories decayed); then a 7 g rigid
 pellet with a flat, filleted face strikes mid-span from +y at 4.5 m/s with friction 0.1, and the
 run continues through loading, rebound and unloading to ``end_time`` (or, with ``end_at:
-max_deformation``, to just past the deformation peak).
+max_deformation``, to just past the deformation peak; with ``end_at: separation``, to just past
+the pellet leaving the cord).
 
 Stages, each a function so tests can check one at a time:
 
@@ -92,7 +93,7 @@ class Pellet:
 
 
 #: how an impact run ends (ImpactSettings.end_at)
-END_AT = ("end_time", "max_deformation")
+END_AT = ("end_time", "max_deformation", "separation")
 
 
 @dataclass(frozen=True)
@@ -109,7 +110,9 @@ class ImpactSettings:
     cord away from the pia steps N x the pia's step, :class:`cordsim.solver.engine.Engine`);
     ``end_at``: ``end_time`` (through rebound and unloading) or ``max_deformation`` (a
     termination sensor: the run ends one field interval after the pellet turns back,
-    :func:`past_max_deformation`; the mesh-convergence runs, which need nothing later)."""
+    :func:`past_max_deformation`; the mesh-convergence runs, which need nothing later) or
+    ``separation`` (the run ends just after the pellet leaves the cord, :func:`past_separation`;
+    the studies' runs, whose outputs all end there)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -324,6 +327,34 @@ def _first_contact(ds: xr.Dataset) -> int:
     if hit[0] == 0:
         raise RuntimeError("impact: the pellet touches the cord at t = 0; gap_mm must be > 0")
     return int(hit[0])
+
+
+def past_separation(margin: float) -> Callable[[Mapping[str, Any]], bool]:
+    """Termination sensor for :func:`cordsim.solver.dynamics.run_dynamic`: true at the first
+    history row, once the pellet (body 0) has turned back in contact, that ends ``margin`` of
+    rows without contact force -- the pellet has left the cord, not merely lost it for a few
+    rows (the contact can chatter as it ends). Everything the contact defines (the peaks, the
+    phase split, the contact-window strain rate) is complete by then, and the run is the full
+    run's prefix."""
+    turned: list[float] = []
+    last_contact = [-math.inf]
+
+    def stop(row: Mapping[str, Any]) -> bool:
+        in_contact = row["contact_force"][0][1] != 0.0
+        if in_contact:
+            last_contact[0] = row["time"]
+            if not turned and row["body_velocity"][0][1] > 0.0:
+                turned.append(row["time"])
+        return bool(turned) and not in_contact and row["time"] >= last_contact[0] + margin
+    return stop
+
+
+def separation_margin(settings: ImpactSettings) -> float:
+    """How long the pellet must be out of contact before a ``separation`` run ends: two samples
+    of the 4,500 Hz record (so a sample without force lies inside: the trajectory's contact end)
+    and at least one field interval (the contact-window strain rate ends at the first field
+    frame after the contact)."""
+    return max(2.0 / settings.sample_rate, settings.field_interval)
 
 
 def past_max_deformation(field_interval: float) -> Callable[[Mapping[str, Any]], bool]:
@@ -543,8 +574,8 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
                       field_times=fields, energy_tolerance=settings.energy_tolerance,
                       progress=False)
     wall1, updates0 = time.perf_counter(), eng.element_updates
-    stop = (past_max_deformation(settings.field_interval)
-            if settings.end_at == "max_deformation" else None)
+    stop = {"end_time": None, "max_deformation": past_max_deformation(settings.field_interval),
+            "separation": past_separation(separation_margin(settings))}[settings.end_at]
     ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval, stop=stop)
     wall = time.perf_counter() - wall1
     updates = eng.element_updates - updates0
