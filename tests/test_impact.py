@@ -297,17 +297,23 @@ def test_fig12_rate_window_ends_at_separation(through_separation):
     assert np.all(contact <= whole * (1 + 1e-12)) and np.any(contact < whole)
 
 
+def _prefix_run(mesh, materials, full, end_at):
+    """The through-separation run again, ended by ``end_at``; it must be the full run's prefix
+    (same cycles, bit for bit). Returns it and its number of history rows."""
+    settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3, end_at=end_at)
+    short = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), settings)
+    n = short.sizes["time"]
+    np.testing.assert_array_equal(short.pellet_displacement.values,
+                                  full.pellet_displacement.values[:n])
+    return short, n
+
+
 def test_run_ended_past_max_deformation_keeps_its_peaks(through_separation, mesh, materials):
     """``end_at: max_deformation`` ends the same run one field interval after the pellet turns
     back: it is the full run's prefix (same cycles, bit for bit), so its maximum deformation and
     maximum compression are the full run's exactly, at a fraction of the cycles."""
     settings, full = through_separation
-    short_settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3,
-                                           end_at="max_deformation")
-    short = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), short_settings)
-    n = short.sizes["time"]
-    np.testing.assert_array_equal(short.pellet_displacement.values,
-                                  full.pellet_displacement.values[:n])
+    short, n = _prefix_run(mesh, materials, full, "max_deformation")
     for key in ("max_deformation_m", "max_transverse_compression"):
         assert short.attrs[key] == full.attrs[key]
     # the end: the first row one field interval past the first contact row moving away
@@ -332,12 +338,7 @@ def test_run_ended_past_separation_keeps_every_contact_output(through_separation
     record (energy errors, the whole-run strain rates, the principal strains behind the pia
     strain fractions) are the contact's only: not compared."""
     settings, full = through_separation
-    short_settings = impact.ImpactSettings(relax_tolerance=1e-3, end_time=10e-3,
-                                           end_at="separation")
-    short = impact.run_impact(mesh, materials, impact.Pellet("III", 78.5e-6), short_settings)
-    n = short.sizes["time"]
-    np.testing.assert_array_equal(short.pellet_displacement.values,
-                                  full.pellet_displacement.values[:n])
+    short, n = _prefix_run(mesh, materials, full, "separation")
     np.testing.assert_array_equal(short.max_contact_strain_rate.values,
                                   full.max_contact_strain_rate.values)
     np.testing.assert_array_equal(short.displacement_at_max_compression.values,
@@ -356,7 +357,7 @@ def test_run_ended_past_separation_keeps_every_contact_output(through_separation
     force, t = full.contact_force.values[:, 0, 1], full.time.values
     turned = np.flatnonzero((force != 0) & (full.body_velocity.values[:, 0, 1] > 0))[0]
     last = turned + np.flatnonzero(force[turned:] == 0)[0] - 1
-    margin = impact.separation_margin(short_settings)
+    margin = impact.separation_margin(settings)
     assert margin == 2 / 4500
     assert t[n - 1] >= t[last] + margin > t[n - 2]
     assert short.attrs["pellet_separated"]
