@@ -150,9 +150,10 @@ studies:                       # issue 8: the impact studies, every pellet of im
     meshes: [impact_h0.8_t0_quarter, impact_h0.8_t0.13_quarter, impact_h0.8_t0.2_quarter,
              impact_h0.8_t0.27_quarter]
     linear_material: pia_linear   # materials entry replacing the Ogden pia on impact.mesh
-    impact:                    # likewise (Fig. 10: maxima and the pia strain distribution);
-      end_at: separation       # the 0.13 mm member is then a run of its own, not the
-                               # validation run (which goes on to impact.end_time_ms for Figs 7-9)
+    impact:                    # likewise (Fig. 10: maxima; its pia strain distribution then
+      end_at: separation       # covers the contact only); the 0.13 mm member is then a run of
+                               # its own, not the validation run (which goes on to
+                               # impact.end_time_ms for Figs 7-9 and the gap library)
 
 # Figures 1-2 take their meshes and rigid bodies from the indentation and impact sections.
 figures:
