@@ -513,7 +513,7 @@ def reproduction_rows(table1: pd.DataFrame, paper_dir: str | Path | None = None)
         return table1.loc[sel, "fitted"].astype(float)
 
     def reported(quantity: str, case: str) -> float:
-        return paper.reported_value(quantity, case, directory=paper_dir)
+        return paper.reported_as_printed(quantity, case, directory=paper_dir)
 
     r2, rmse_cord, rmse_pia = values("cord", "r2"), values("cord", "rmse"), values("pia", "rmse")
     rows = [
@@ -527,15 +527,15 @@ def reproduction_rows(table1: pd.DataFrame, paper_dir: str | Path | None = None)
             f"{note('cord')}; over all rates' points together (mean of the per-rate values: "
             f"{r2.mean():.4g})"),
         row("cord_fit_rmse_mean", "cord_all_rates",
-            reported("cord_fit_rmse_mean", "cord_all_rates") / 1e3, float(rmse_cord.mean()) / 1e3,
+            reported("cord_fit_rmse_mean", "cord_all_rates"), float(rmse_cord.mean()) / 1e3,
             "kPa", note("cord")),
         row("fit_convergence_curve_difference", "cord_all_rates",
-            100 * reported("fit_convergence_curve_difference", "cord_all_rates"),
+            reported("fit_convergence_curve_difference", "cord_all_rates"),
             100 * float(values("cord", "convergence_curve_change").iloc[0]), "%",
             f"{note('cord')}; largest change of the fitted curves (share of each curve's peak) "
             f"when the optimiser goes on from its answer with tolerances {TIGHT_TOLERANCE:g} "
             "(the paper: LS-OPT's stopping rule)"),
-        row("pia_fit_rmse", "pia_0.05_per_s", reported("pia_fit_rmse", "pia_0.05_per_s") / 1e3,
+        row("pia_fit_rmse", "pia_0.05_per_s", reported("pia_fit_rmse", "pia_0.05_per_s"),
             float(rmse_pia.mean()) / 1e3, "kPa", note("pia")),
     ]
     params = table1[table1["case"].isna() | (table1["case"] == "")]

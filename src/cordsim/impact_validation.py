@@ -32,7 +32,7 @@ import xarray as xr
 
 from cordsim.analysis import average_trials, cora
 from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_trials
-from cordsim.paper import reported_value
+from cordsim.paper import reported_as_printed as printed
 from cordsim.reproduction import row
 from cordsim.scenarios.impact import PAPER_PELLETS, REPORTED, phases
 
@@ -85,29 +85,18 @@ def compare(ds: xr.Dataset, trials: Sequence[tuple[np.ndarray, np.ndarray]]) -> 
         unloading_experiment=avg.durations_mean["unloading"])
 
 
-def _percent(fraction: float) -> float:
-    """A reported fraction back in % as printed (27.4, not 27.399999999999995)."""
-    return round(100.0 * fraction, 9)
-
-
-def _paper(quantity: str, case: str, unit: str = "%") -> float:
-    """The reported value in the row's unit (%, ms or as printed)."""
-    value = reported_value(quantity, case, unit)
-    return {"%": _percent(value), "ms": round(1e3 * value, 9)}.get(unit, value)
-
-
 def _model_rows(runs: Sequence[xr.Dataset]) -> list[dict[str, Any]]:
     rows, fractions = [], []
     for ds in runs:
         case = f"pellet_{ds.attrs['pellet']}"
         note = f"{ds.attrs['mesh_name']}, QLV {ds.attrs['reading']}"
         for quantity, attr in REPORTED.items():
-            rows.append(row(quantity, case, _paper(quantity, case), 100 * float(ds.attrs[attr]),
-                            "%", note))
+            rows.append(row(quantity, case, printed(quantity, case, "%"),
+                            100 * float(ds.attrs[attr]), "%", note))
         fractions.append(float(ds.attrs["cord_fraction_above_rate_threshold"]))
     if len(fractions) == len(PAPER_PELLETS):
         quantity = "cord_volume_fraction_above_77.22_per_s"
-        rows.append(row(quantity, "mean", _paper(quantity, "mean"),
+        rows.append(row(quantity, "mean", printed(quantity, "mean", "%"),
                         100 * float(np.mean(fractions)), "%", "mean of pellets I-III"))
     return rows
 
@@ -120,7 +109,7 @@ def _mesh_rows(quality: pd.Series, share: float) -> list[dict[str, Any]]:
     rows = []
     for part in ("cord", "pia"):
         quantity, n = f"element_count_{part}", quality.get(f"n_{part}")
-        paper = _paper(quantity, "impact_0.8_mm", "count")
+        paper = printed(quantity, "impact_0.8_mm", "count")
         if n is None or pd.isna(n):
             rows.append(row(quantity, "impact_0.8_mm", paper, math.nan, "count",
                             f"{where}: no {part} part"))
@@ -135,7 +124,7 @@ def _deformation_row(ds: xr.Dataset, c: PelletComparison | None, any_trials: boo
                      ) -> dict[str, Any]:
     pellet = str(ds.attrs["pellet"])
     case = f"pellet_{pellet}"
-    paper = _paper("max_deformation_rel_diff", case)
+    paper = printed("max_deformation_rel_diff", case, "%")
     if c is None:
         why = f"no digitised trials of pellet {pellet}" if any_trials else NEEDS_IMPACT_TRIALS
         return row("max_deformation_rel_diff", case, paper, math.nan, "%", why)
@@ -170,7 +159,7 @@ def _summary_rows(done: Sequence[PelletComparison], missing: Sequence[str]
          [1e3 * (c.unloading_experiment - c.unloading_model) for c in done],
          f"mean {over} of T_exp - T_model"),
     ]
-    return [row(quantity, case, _paper(quantity, case, unit),
+    return [row(quantity, case, printed(quantity, case, unit),
                 float(stat(values)) if done else math.nan, unit,
                 note if done else NEEDS_IMPACT_TRIALS)
             for quantity, case, unit, stat, values, note in specs]

@@ -85,10 +85,8 @@ def table1(part: str, directory: str | Path | None = None) -> dict[str, float]:
     return dict(zip(rows["parameter"], rows["value_si"].astype(float)))
 
 
-def reported_value(quantity: str, case: str, unit: str | None = None,
-                   directory: str | Path | None = None) -> float:
-    """One reported number in SI (``%`` as a fraction); ``unit`` picks among rows that differ
-    only in unit (the unloading shortfall is reported both in % and in ms)."""
+def _reported_row(quantity: str, case: str, unit: str | None,
+                  directory: str | Path | None) -> pd.Series:
     df = load_table("reported", directory)
     rows = df[(df["quantity"] == quantity) & (df["case"] == case)]
     if unit is not None:
@@ -98,7 +96,21 @@ def reported_value(quantity: str, case: str, unit: str | None = None,
             f"reported quantity {quantity!r}, case {case!r}, unit {unit!r} matches {len(rows)} "
             "rows; exactly one is required"
         )
-    return float(rows["value_si"].iloc[0])
+    return rows.iloc[0]
+
+
+def reported_value(quantity: str, case: str, unit: str | None = None,
+                   directory: str | Path | None = None) -> float:
+    """One reported number in SI (``%`` as a fraction); ``unit`` picks among rows that differ
+    only in unit (the unloading shortfall is reported both in % and in ms)."""
+    return float(_reported_row(quantity, case, unit, directory)["value_si"])
+
+
+def reported_as_printed(quantity: str, case: str, unit: str | None = None,
+                        directory: str | Path | None = None) -> float:
+    """One reported number as the paper prints it, in its own unit (27.4 for 27.4%, 5.2 for
+    5.2 ms): the reproduction table's ``paper`` column."""
+    return float(_reported_row(quantity, case, unit, directory)["value"])
 
 
 def normalise_text(text: str) -> str:

@@ -27,7 +27,7 @@ import xarray as xr
 
 from cordsim.analysis import gci, grid_size
 from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
-from cordsim.paper import reported_value
+from cordsim.paper import reported_as_printed as printed
 from cordsim.reproduction import row
 from cordsim.scenarios.impact import sampled_contact_end
 
@@ -313,7 +313,7 @@ def pia_area_rows(pia: pd.DataFrame, quality: pd.DataFrame) -> list[dict[str, An
     specimen volume (the meshes are prismatic: volume shares are section shares)."""
     rows = []
     for thickness, case in PIA_AREA_CASES.items():
-        paper = round(100.0 * reported_value("pia_area_fraction", case), 9)
+        paper = printed("pia_area_fraction", case)
         meshes = pia.loc[np.isclose(pia["pia_thickness_mm"], thickness), "mesh"]
         q = quality[quality["mesh"].isin(set(meshes))]
         if q.empty:
@@ -337,9 +337,6 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
     in %): mesh difference, pia thickness spread, pia reduction, the pia's share of the section
     (``quality``: the mesh quality rows of the pia study's meshes), linear pia vs experiment,
     and the Jannesar-parameter run the study does not include."""
-    def paper(quantity: str, case: str) -> float:
-        return round(100.0 * reported_value(quantity, case), 9)
-
     rows = pia_area_rows(pia, quality)
     rd = richardson[richardson["quantity"] == "max_deformation_m"]
     meshes = ", ".join(sorted({str(m) for k in (1, 2, 3) for m in rd[f"mesh{k}"]}))
@@ -347,14 +344,14 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
                         f"{'asymptotic' if r.asymptotic else 'NOT asymptotic'}"
                         for r in rd.itertuples())
     rows.append(row("impact_mesh_difference_max", "0.8_0.4_0.2_mm",
-                    paper("impact_mesh_difference_max", "0.8_0.4_0.2_mm"),
+                    printed("impact_mesh_difference_max", "0.8_0.4_0.2_mm"),
                     100 * float(rd["max_mesh_difference"].max()), "%",
                     f"max deformation, largest (max - min) / fine over pellets; {meshes}; "
                     f"{verdict}"))
     s = pia_summary(pia)
     bare = bool((pia["pia"] == "none").any())
     rows.append(row("max_compression_spread_pia_thickness", "thickness_0_to_0.27_mm",
-                    paper("max_compression_spread_pia_thickness", "thickness_0_to_0.27_mm"),
+                    printed("max_compression_spread_pia_thickness", "thickness_0_to_0.27_mm"),
                     100 * s["spread_max"], "%",
                     "largest over pellets of (max - min) / mean of the max compression over the "
                     + (f"thicknesses {sorted(set(pia['pia_thickness_mm']))} mm; over those > 0 "
@@ -364,7 +361,7 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
                        f"thicknesses {sorted(set(pia['pia_thickness_mm']))} mm (no 0 mm model in "
                        "studies.pia.meshes)")))
     rows.append(row("max_compression_reduction_by_pia", "mean",
-                    paper("max_compression_reduction_by_pia", "mean"), 100 * s["reduction_mean"],
+                    printed("max_compression_reduction_by_pia", "mean"), 100 * s["reduction_mean"],
                     "%", "mean over pellets and pia thicknesses > 0 of (c_0 - c_t) / c_0, "
                     "c: max mid-span transverse compression" if math.isfinite(s["reduction_mean"])
                     else "no pia-free (0 mm) model in studies.pia.meshes"))
@@ -375,12 +372,12 @@ def reproduction_rows(richardson: pd.DataFrame, pia: pd.DataFrame,
     model_note = (f"model only: linear pia max deformation "
                   f"{-100 * s['linear_vs_ogden_deformation_mean']:.3g}% below the Ogden pia")
     rows.append(row("max_deformation_elastic_pia_below_experiment", "mean",
-                    paper("max_deformation_elastic_pia_below_experiment", "mean"),
+                    printed("max_deformation_elastic_pia_below_experiment", "mean"),
                     100 * float(np.mean(below)) if below else math.nan, "%",
                     f"mean over pellets with trials; {model_note}" if below
                     else f"{NEEDS_IMPACT_TRIALS}; {model_note}"))
     rows.append(row("max_deformation_jannesar_params_below_experiment", "mean",
-                    paper("max_deformation_jannesar_params_below_experiment", "mean"), math.nan,
+                    printed("max_deformation_jannesar_params_below_experiment", "mean"), math.nan,
                     "%", "not run: the Jannesar et al. (2018) first-order Ogden QLV parameter "
                     f"set is not part of the study; also {NEEDS_IMPACT_TRIALS}"))
     return rows
