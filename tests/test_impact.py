@@ -6,6 +6,8 @@ exactly the relaxed cord the pre-stretch stage produces (long-term factor 1)."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -297,6 +299,47 @@ def test_fig12_rate_window_ends_at_separation(through_separation):
     assert np.all(contact <= whole * (1 + 1e-12)) and np.any(contact < whole)
 
 
+def test_fig13_strain_window_ends_at_separation(through_separation):
+    """The Fig. 13 principal strain is the solver's running maximum taken at the separation row
+    (the first force-free history row past the peak, where the rate window starts its last
+    frame): nowhere above the whole record's maximum, and the pia fractions are read from it."""
+    _, ds = through_separation
+    peak = int(np.argmax(ds.pellet_displacement.values))
+    t_sep = ds.time.values[peak + np.flatnonzero(ds.pellet_force.values[peak:] <= 0.0)[0]]
+    contact, whole = ds.max_contact_principal_strain, ds.max_principal_strain.values
+    assert contact.attrs["window_end_s"] == t_sep
+    assert np.all(contact.values <= whole) and np.all(contact.values > 0.0)
+    pia = ds.element_part.values == 1
+    assert contact.values[pia].max() > 0.08  # the pre-stretch and the impact's strains
+
+
+class _RunningMaximum:
+    """A stand-in engine: only the solver's running maximum of the principal strain."""
+
+    def __init__(self):
+        self.t = 0.0
+        self.out = SimpleNamespace(strain_max=np.zeros(2))
+
+
+def test_contact_strain_window_closes_at_the_first_loss_after_the_turn():
+    """Rows every 10 us: moving in, in contact, to 1 ms; turned back in contact to 2 ms; lost at
+    2.00 ms, regained 2.05-2.10 ms (chatter), gone after. The running maximum keeps growing
+    (by 1 per row). The window takes it up to the 2.00 ms row, the first force-free one past
+    the turn (:func:`impact.separation_index`'s row), and ignores everything after."""
+    eng = _RunningMaximum()
+    window = impact.ContactPrincipalStrain(eng)
+    for k in range(400):
+        t = 1e-5 * k
+        contact = t < 2.0e-3 - 1e-9 or 2.05e-3 - 1e-9 < t < 2.1e-3 - 1e-9
+        eng.out.strain_max += np.array([1.0, 2.0])
+        window.record({"time": t, "contact_force": [[0.0, 1.0 if contact else 0.0, 0.0]],
+                       "body_velocity": [[0.0, -1.0 if t < 1e-3 else 1.0, 0.0]]})
+    var = window.variable()
+    assert var.attrs["window_end_s"] == pytest.approx(2.0e-3, abs=1e-12)
+    np.testing.assert_array_equal(var.values, [201.0, 402.0])  # rows 0-200
+    np.testing.assert_array_equal(eng.out.strain_max, [400.0, 800.0])
+
+
 def _prefix_run(mesh, materials, full, end_at):
     """The through-separation run again, ended by ``end_at``; it must be the full run's prefix
     (same cycles, bit for bit). Returns it and its number of history rows."""
@@ -335,22 +378,23 @@ def test_run_ended_past_separation_keeps_every_contact_output(through_separation
     run's prefix, bit for bit, so every output the contact defines -- the peaks, the phase
     durations, the contact-window strain rate and its volume fraction -- is the full run's
     exactly, and the 4,500 Hz trajectory reaches past the separation. Maxima over the whole
-    record (energy errors, the whole-run strain rates, the principal strains behind the pia
-    strain fractions) are the contact's only: not compared."""
+    record (energy errors, the whole-run strain rates and principal strains) are the contact's
+    only: not compared."""
     settings, full = through_separation
     short, n = _prefix_run(mesh, materials, full, "separation")
-    np.testing.assert_array_equal(short.max_contact_strain_rate.values,
-                                  full.max_contact_strain_rate.values)
+    for name in ("max_contact_strain_rate", "max_contact_principal_strain", "pia_strain_fraction"):
+        np.testing.assert_array_equal(short[name].values, full[name].values, err_msg=name)
     np.testing.assert_array_equal(short.displacement_at_max_compression.values,
                                   full.displacement_at_max_compression.values)
     whole_record = {"max_energy_balance_error_J", "max_system_energy_error_rel",
                     "cord_fraction_above_rate_threshold_whole_run",
                     "cord_fraction_above_rate_threshold_instantaneous"}
-    outputs = [k for k in full.attrs if k.startswith(("max_", "peak_", "cord_"))
+    outputs = [k for k in full.attrs if k.startswith(("max_", "peak_", "cord_", "pia_"))
                or k.endswith("_duration_s") or k == "rate_window_end_s"]
     outputs = sorted(set(outputs) - whole_record)
     assert {"unloading_duration_s", "max_deformation_m", "max_area_reduction_cord",
-            "cord_fraction_above_rate_threshold", "rate_window_end_s"} <= set(outputs)
+            "cord_fraction_above_rate_threshold", "rate_window_end_s",
+            "pia_fraction_strain_ge_0.28"} <= set(outputs)
     for key in outputs:
         assert short.attrs[key] == full.attrs[key], key
     # the end: a margin past the last contact row (this contact ends without chatter)

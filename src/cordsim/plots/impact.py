@@ -6,8 +6,8 @@
 * Fig. 9: the unloading phase, aligned at its start, with its duration;
 * Fig. 12: cord volume fraction by maximum mean strain rate (the effective rate of the element
   strain increment over a sampling interval, maximised over time; 77.22 /s: the calibration limit);
-* Fig. 13: pia volume fraction by maximum principal strain in the impact zone, with the failure
-  strains the paper cites (20%; 28-48%).
+* Fig. 13: pia volume fraction by maximum principal strain over the contact in the impact zone,
+  with the failure strains the paper cites (20%; 28-48%).
 
 Experimental trials are drawn only from digitised files in ``data/experimental/impact/``; when
 there are none the figure says so. Runs are the default QLV reading, one per pellet.
@@ -155,7 +155,9 @@ def fig12(runs: Mapping[str, xr.Dataset], paper_fraction: Mapping[str, float],
 
 
 def fig13(runs: Mapping[str, xr.Dataset], reading: str) -> plt.Figure:
-    """Pia volume fraction in the impact zone at or above each maximum principal strain."""
+    """Pia volume fraction in the impact zone at or above each maximum principal strain over
+    the contact (to the pellet's separation: the strains of the impact, whatever the run's
+    length)."""
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     ax.axvspan(28, 48, color="tab:red", alpha=0.1, label="pia failure 28-48% (Kimpara)")
     ax.axvline(20, color="tab:red", ls="--", lw=0.8, label="damage from 20% (Jin et al. 2006)")
@@ -163,7 +165,7 @@ def fig13(runs: Mapping[str, xr.Dataset], reading: str) -> plt.Figure:
         if "pia_strain_fraction" in ds:
             ax.plot(100 * ds.strain_threshold, 100 * ds.pia_strain_fraction, "-", color=color,
                     label=f"Pellet {ds.attrs['pellet']}")
-    ax.set_xlabel("maximum principal strain (%)")
+    ax.set_xlabel("maximum principal strain over the contact (%)")
     ax.set_ylabel("pia volume fraction at or above (%)")
     ax.legend(fontsize=7)
     ax.set_title(f"Fig. 13: pia strain near the impact (pellet + 1 cord diameter each side); "

@@ -134,7 +134,7 @@ def fig10(runs: Mapping[str, xr.Dataset], members: Members, pia: Mapping[str, Ma
             ax_c.plot(100 * ds.strain_threshold, 100 * ds.pia_strain_fraction, label=variant)
     for s in (20, 28, 48):
         ax_c.axvline(s, color="0.5", ls=":", lw=0.8)
-    ax_c.set_xlabel("max principal strain threshold (%)")
+    ax_c.set_xlabel("max principal strain over the contact, threshold (%)")
     ax_c.set_title(f"Pellet {first}: pia in the impact zone")
     ax_c.set_ylabel("pia volume with strain >= threshold (%)")
     ax_c.legend(fontsize=6)

@@ -357,6 +357,44 @@ def separation_margin(settings: ImpactSettings) -> float:
     return max(2.0 / settings.sample_rate, settings.field_interval)
 
 
+class ContactPrincipalStrain:
+    """Per element, the maximum principal strain over the contact: the solver's running maximum
+    (``eng.out.strain_max``) as it stood at the pellet's separation, the first history row
+    without a pushing contact force after the pellet has turned back in contact (the row
+    :func:`separation_index` finds, where the contact-window strain rate ends too); the last
+    row if the pellet is still in contact. :meth:`record` is called with every history row.
+
+    Why a window: after the pellet leaves, the rebound has thrown the cord's mid-span off the
+    support and a transverse wave runs along the pre-tensioned specimen at about
+    sqrt(T / rho A) (~2.7 m/s); where it passes, it bends the ~1 kPa core hard (coarse 1.2 mm,
+    pellet II: core elements 18-26 mm from the impact reach principal strains of ~1.0 at
+    6-9 ms, after ~0.2 during the contact). The whole-record maximum
+    (``max_principal_strain``) mixes that into the impact-zone distribution of Fig. 13, and
+    makes it depend on how long the run goes on."""
+
+    def __init__(self, eng: Engine) -> None:
+        self._eng = eng
+        self.strain = eng.out.strain_max.copy()
+        self.window_end = eng.t
+        self._turned = self._closed = False
+
+    def record(self, row: Mapping[str, Any]) -> None:
+        """Take the running maximum at this history row unless the window has closed."""
+        if self._closed:
+            return
+        pushed = row["contact_force"][0][1] > 0.0  # as separation_index: the face's push
+        self._turned = self._turned or (pushed and row["body_velocity"][0][1] > 0.0)
+        np.copyto(self.strain, self._eng.out.strain_max)
+        self.window_end = row["time"]
+        self._closed = self._turned and not pushed
+
+    def variable(self) -> xr.Variable:
+        return xr.Variable(("element",), self.strain.copy(), {
+            "units": "1", "window_end_s": float(self.window_end),
+            "long_name": "maximum over the contact (to the pellet's separation) of the max "
+            "principal engineering strain (lambda - 1)"})
+
+
 def past_max_deformation(field_interval: float) -> Callable[[Mapping[str, Any]], bool]:
     """Termination sensor for :func:`cordsim.solver.dynamics.run_dynamic`: true at the first
     history row at least ``field_interval`` after the first row where the pellet (body 0), in
@@ -521,7 +559,8 @@ def fraction_variables(mesh, ds: xr.Dataset, pellet: Pellet,
     cord_diameter = 2.0 * math.sqrt(a * b)  # equal-area circle of the elliptical cord
     cord = mesh.part == mesh.part_names.index("cord")
     vf = metrics.volume_fractions(ds.max_contact_strain_rate.values,
-                                  ds.max_principal_strain.values, ds.element_volume.values,
+                                  ds.max_contact_principal_strain.values,
+                                  ds.element_volume.values,
                                   mesh.part, mesh.part_names, cz, settings.rate_threshold,
                                   2.0 * pellet.radius, cord_diameter, RATE_GRID, STRAIN_GRID)
     interval_us = 1e6 * settings.strain_rate_interval
@@ -545,7 +584,8 @@ def fraction_variables(mesh, ds: xr.Dataset, pellet: Pellet,
     if vf.pia_strain is not None:
         out["pia_strain_fraction"] = xr.Variable(("strain_threshold",), vf.pia_strain.fraction, {
             "units": "1", "long_name": "pia volume fraction in the impact zone with max "
-            "principal strain >= threshold (Fig. 13)"})
+            "principal strain over the contact (max_contact_principal_strain) >= threshold "
+            "(Fig. 13)"})
         for s in (0.20, 0.28, 0.48):
             k = int(np.argmin(np.abs(STRAIN_GRID - s)))
             attrs[f"pia_fraction_strain_ge_{s:.2f}"] = float(vf.pia_strain.fraction[k])
@@ -574,9 +614,14 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
                       field_times=fields, energy_tolerance=settings.energy_tolerance,
                       progress=False)
     wall1, updates0 = time.perf_counter(), eng.element_updates
-    stop = {"end_time": None, "max_deformation": past_max_deformation(settings.field_interval),
-            "separation": past_separation(separation_margin(settings))}[settings.end_at]
-    ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval, stop=stop)
+    end = {"end_time": None, "max_deformation": past_max_deformation(settings.field_interval),
+           "separation": past_separation(separation_margin(settings))}[settings.end_at]
+    in_contact = ContactPrincipalStrain(eng)
+
+    def on_row(row: Mapping[str, Any]) -> bool:
+        in_contact.record(row)
+        return end is not None and end(row)
+    ds = run_dynamic(eng, run, strain_rate_interval=settings.strain_rate_interval, stop=on_row)
     wall = time.perf_counter() - wall1
     updates = eng.element_updates - updates0
     factor = full_model_factor(mesh)
@@ -584,7 +629,8 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
     ds = ds.assign(midspan_history(mesh, ds))
     mass = pellet.mass * model_fraction(mesh)
     ds = ds.assign(system_energy_error=system_energy_error(ds, mass, settings.gravity),
-                   max_contact_strain_rate=contact_strain_rate(eng, ds, settings))
+                   max_contact_strain_rate=contact_strain_rate(eng, ds, settings),
+                   max_contact_principal_strain=in_contact.variable())
     fvars, fattrs = fraction_variables(mesh, ds, pellet, settings)
     ds = ds.assign(fvars).assign_coords(
         rate_threshold=("rate_threshold", RATE_GRID, {"units": "1/s"}),

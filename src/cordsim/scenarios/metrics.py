@@ -92,7 +92,7 @@ def volume_fractions(rate_max: np.ndarray, strain_max: np.ndarray, volume: np.nd
                      part: np.ndarray, part_names: tuple[str, ...], centroid_z: np.ndarray,
                      rate_threshold: float, pellet_diameter: float, cord_diameter: float,
                      rate_grid: np.ndarray, strain_grid: np.ndarray) -> VolumeFractions:
-    """Per-element time maxima (the sampled "maximum mean" effective strain rate of
+    """Per-element maxima over the contact (the sampled "maximum mean" effective strain rate of
     :mod:`cordsim.solver.strain_rate`, 1/s; max principal strain) weighted by
     reference volume: the cord share with rate >= ``rate_threshold``, the cord distribution on
     ``rate_grid`` and the pia distribution on ``strain_grid`` inside the impact zone centred at
