@@ -321,19 +321,26 @@ class _RunningMaximum:
         self.out = SimpleNamespace(strain_max=np.zeros(2))
 
 
-def test_contact_strain_window_closes_at_the_first_loss_after_the_turn():
-    """Rows every 10 us: moving in, in contact, to 1 ms; turned back in contact to 2 ms; lost at
-    2.00 ms, regained 2.05-2.10 ms (chatter), gone after. The running maximum keeps growing
-    (by 1 per row). The window takes it up to the 2.00 ms row, the first force-free one past
-    the turn (:func:`impact.separation_index`'s row), and ignores everything after."""
-    eng = _RunningMaximum()
-    window = impact.ContactPrincipalStrain(eng)
+def _chattering_contact_rows():
+    """History rows every 10 us to 4 ms: in contact moving in to 1 ms, turned back (moving out)
+    in contact to 2 ms, then the contact chatters (lost 2.00-2.05 ms, back 2.05-2.10 ms) and
+    ends for good at 2.10 ms."""
     for k in range(400):
         t = 1e-5 * k
         contact = t < 2.0e-3 - 1e-9 or 2.05e-3 - 1e-9 < t < 2.1e-3 - 1e-9
+        yield {"time": t, "contact_force": [[0.0, 1.0 if contact else 0.0, 0.0]],
+               "body_velocity": [[0.0, -1.0 if t < 1e-3 else 1.0, 0.0]]}
+
+
+def test_contact_strain_window_closes_at_the_first_loss_after_the_turn():
+    """On :func:`_chattering_contact_rows`, with a running maximum that grows by 1 per row: the
+    window takes it up to the 2.00 ms row, the first force-free one past the turn
+    (:func:`impact.separation_index`'s row), and ignores everything after."""
+    eng = _RunningMaximum()
+    window = impact.ContactPrincipalStrain(eng)
+    for row in _chattering_contact_rows():
         eng.out.strain_max += np.array([1.0, 2.0])
-        window.record({"time": t, "contact_force": [[0.0, 1.0 if contact else 0.0, 0.0]],
-                       "body_velocity": [[0.0, -1.0 if t < 1e-3 else 1.0, 0.0]]})
+        window.record(row)
     var = window.variable()
     assert var.attrs["window_end_s"] == pytest.approx(2.0e-3, abs=1e-12)
     np.testing.assert_array_equal(var.values, [201.0, 402.0])  # rows 0-200
@@ -410,20 +417,11 @@ def test_run_ended_past_separation_keeps_every_contact_output(through_separation
 
 
 def test_separation_sensor_waits_out_a_chattering_contact():
-    """Rows every 10 us: in contact moving in to 1 ms, turned back (moving out) in contact to
-    2 ms, then the contact chatters (lost 2.00-2.05 ms, back 2.05-2.10 ms) and ends for good at
-    2.10 ms. With a 0.2 ms margin the sensor fires at the first force-free row at or past 2.29
-    ms (the last contact row, 2.09 ms, + 0.2 ms), not 0.2 ms after the first loss."""
+    """On :func:`_chattering_contact_rows`, with a 0.2 ms margin, the sensor fires at the first
+    force-free row at or past 2.29 ms (the last contact row, 2.09 ms, + 0.2 ms), not 0.2 ms
+    after the first loss."""
     stop = impact.past_separation(0.2e-3)
-    fired = None
-    for k in range(400):
-        t = 1e-5 * k
-        contact = t < 2.0e-3 - 1e-9 or 2.05e-3 - 1e-9 < t < 2.1e-3 - 1e-9
-        row = {"time": t, "contact_force": [[0.0, 1.0 if contact else 0.0, 0.0]],
-               "body_velocity": [[0.0, -1.0 if t < 1e-3 else 1.0, 0.0]]}
-        if stop(row):
-            fired = t
-            break
+    fired = next(row["time"] for row in _chattering_contact_rows() if stop(row))
     assert fired == pytest.approx(2.29e-3, abs=1e-12)
 
 
