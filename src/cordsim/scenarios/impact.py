@@ -389,6 +389,7 @@ class ContactPrincipalStrain:
         self._closed = self._turned and not pushed
 
     def variable(self) -> xr.Variable:
+        """The window's maxima as the dataset's ``max_contact_principal_strain``."""
         return xr.Variable(("element",), self.strain.copy(), {
             "units": "1", "window_end_s": float(self.window_end),
             "long_name": "maximum over the contact (to the pellet's separation) of the max "
