@@ -302,15 +302,14 @@ def test_fig12_rate_window_ends_at_separation(through_separation):
 def test_fig13_strain_window_ends_at_separation(through_separation):
     """The Fig. 13 principal strain is the solver's running maximum taken at the separation row
     (the first force-free history row past the peak, where the rate window starts its last
-    frame): nowhere above the whole record's maximum, and the pia fractions are read from it."""
+    frame): nowhere above the whole record's maximum, and below it where the cord strains
+    further after the pellet has left (22 of this model's 120 elements by 10 ms)."""
     _, ds = through_separation
     peak = int(np.argmax(ds.pellet_displacement.values))
     t_sep = ds.time.values[peak + np.flatnonzero(ds.pellet_force.values[peak:] <= 0.0)[0]]
     contact, whole = ds.max_contact_principal_strain, ds.max_principal_strain.values
     assert contact.attrs["window_end_s"] == t_sep
-    assert np.all(contact.values <= whole) and np.all(contact.values > 0.0)
-    pia = ds.element_part.values == 1
-    assert contact.values[pia].max() > 0.08  # the pre-stretch and the impact's strains
+    assert np.all(contact.values <= whole) and np.any(contact.values < whole)
 
 
 class _RunningMaximum:

@@ -334,8 +334,8 @@ def past_separation(margin: float) -> Callable[[Mapping[str, Any]], bool]:
     history row, once the pellet (body 0) has turned back in contact, that ends ``margin`` of
     rows without contact force -- the pellet has left the cord, not merely lost it for a few
     rows (the contact can chatter as it ends). Everything the contact defines (the peaks, the
-    phase split, the contact-window strain rate) is complete by then, and the run is the full
-    run's prefix."""
+    phase split, the contact-window strain rate and principal strain) is complete by then, and
+    the run is the full run's prefix."""
     turned: list[float] = []
     last_contact = [-math.inf]
 
