@@ -25,12 +25,13 @@ def planned_gap_jobs(smoke_dir, overlays):
 @pytest.mark.parametrize("extra", [[], ["config/gap_blind_fresh.yaml"],
                                    ["config/gap_blind_third.yaml", "config/gap_anisotropic.yaml",
                                     "config/gap_pair_margin.yaml"],
-                                   ["config/gap_blind_fourth.yaml"]])
+                                   ["config/gap_blind_fourth.yaml"],
+                                   ["config/gap_blind_fifth.yaml"]])
 def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir, extra):
     """config/gap_medium.yaml (docs/gap.md): 16 blind cases, each one virtual job and one
     diagnosis, and per case of 2 pellets 4 baseline, 3 candidates x 8, pia_failure 24 and 5
     validation runs, and the baseline's 5 again on the refinement mesh; the same with the other
-    three blind suites' seeds, the anisotropic emulators and the pair margin, which share its
+    four blind suites' seeds, the anisotropic emulators and the pair margin, which share its
     library."""
     assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml", *extra]) == {
         "gap_library_run": 124, "gap_virtual": 16, "gap_diagnose_blind": 16,
