@@ -1,6 +1,7 @@
 # The gap stage (issue 7) at workstation scale: an overlay on config/config.yaml that runs on the
 # 2-core machine in about 1.7 hours with -j2, 215 CPU-min (docs/gap.md, "The mid-size blind suite";
-# on the Zen 3 VM at 5df7e4c 285 CPU-min of jobs, 2 h 25 min with a CI run beside it, "An eleventh run"):
+# on the Zen 3 VM at 5df7e4c 285 CPU-min of jobs, 2 h 25 min with a CI run beside it: "An
+# eleventh run"):
 #   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
 # Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
 # friction and cross-section fixed at their nominal values (the library varies the impact
