@@ -11,7 +11,7 @@ materials:
     density_kg_m3: 1040.0    # not stated in the paper: data/paper/assumptions.csv
     bulk_form: paper         # paper: K/2 (J-1)^2 (Eq. 1) | lsdyna: K (J - 1 - ln J) (MAT_077_O)
     viscoelastic:
-      reading: overstress    # overstress | normalized (DESIGN.md §3; evidence in assumptions.csv)
+      reading: overstress    # overstress | normalized (docs/design.md; evidence in assumptions.csv)
       prony:
         - {G: 0.033, beta_per_s: 2.0}
         - {G: 0.296, beta_per_s: 13.0}
@@ -67,7 +67,7 @@ meshes:
 # Single-element responses and material fits (cordsim.fitting; Table 1, Figs 4-5).
 single_element:                       # the uniaxial tests of Figs 4-5 (model and virtual data)
   n_steps: 400                        # equal steps along each constant-rate ramp
-  readings: [overstress, normalized]  # both QLV readings are written (DESIGN.md 3)
+  readings: [overstress, normalized]  # both QLV readings are written (docs/design.md)
   cord_rates_per_s: [0.32, 2.83, 25.44, 77.22]   # paper: Jannesar et al. (2018) rates
   cord_final_strain: -0.65            # inferred from the paper's R^2 and RMSE (assumptions.csv)
   pia_rate_per_s: 0.05                # paper: Jin et al. (2006) quasi-static rate
@@ -169,7 +169,7 @@ figures:
 # Indentation validation case (Fradet 2016; cordsim.scenarios.indentation).
 indentation:                 # Fradet et al. (2016), paper "Transverse Indentation ..." and Fig. 6
   mesh: indentation_h0.45_t0.13_quarter   # paper: 0.45 mm used for the study
-  readings: [overstress, normalized]      # both QLV readings at every rate (DESIGN.md 3)
+  readings: [overstress, normalized]      # both QLV readings at every rate (docs/design.md)
   final_compression: 0.72    # paper: to at least 70% (travel after preload / depth after it)
   rates:                     # nominal rates; velocity = rate x initial AP depth of the mesh
     - {rate_per_s: 0.5, target_dt_us: 80.0}   # mass scaled (pia step ~0.9 us unscaled)
@@ -199,8 +199,9 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
 
 # Sim-to-real gap diagnosis (issue 7; cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
 gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
-  enabled: true              # false drops the gap stage from `rule all` (its library is the
-                             # study's largest cost: see docs/gap.md "Cost")
+  enabled: false             # off: the default run is the paper's stages; the gap stage is
+                             # opt-in: config/gap_medium.yaml (workstation) or
+                             # config/gap_full.yaml (cluster; docs/gap.md "Cost")
   candidates: [rate_extension, cord_damage, pia_failure, fluid_flow]
   cases:                     # experimental conditions simulated for the library and trials
     impact_pellets: [I, II, III]

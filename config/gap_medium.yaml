@@ -1,18 +1,20 @@
-# The gap stage (issue 7) at workstation scale: an overlay on config/config.yaml that runs on the
-# 2-core machine in about 1.7 hours with -j2, 215 CPU-min (docs/gap.md, "The mid-size blind suite";
-# on the Zen 3 VM at 5df7e4c 285 CPU-min of jobs, 2 h 25 min with a CI run beside it: "An
-# eleventh run"):
-#   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv
-# Reduced from the full stage, each for cost: impact only (pellet I calibrates, II is held out),
-# friction and cross-section fixed at their nominal values (the library varies the impact
-# velocity only), 8 library runs per candidate and case (24 for pia_failure) on a 1.8 mm mesh
-# (and the baseline's again on 1.2 mm, the discretisation mode), one virtual specimen per case
-# on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord subcycled (impact.subcycle 3;
-# within 0.005% of the unsubcycled maximum deformation at 0.8 mm). The 16 blind cases, the
-# candidates and the decision rule are the full configuration's.
+# The gap stage at workstation scale (mid size): the paper's configuration plus the gap stage.
+# An overlay on config/config.yaml; its blind suite runs on the 2-core machine in about 1.7-2.4
+# hours with -j2 (docs/gap.md, "Cost"):
+#   snakemake -j2 --configfile config/gap_medium.yaml -- results/tables/gap_blind.csv \
+#       results/tables/gap_emulator.csv results/tables/gap_paper.csv
+# Reduced from the full stage (config/gap_full.yaml), each for cost: impact only (pellet I
+# calibrates, II is held out), friction and cross-section fixed at their nominal values (the
+# library varies the impact velocity only), 8 library runs per candidate and case (24 for
+# pia_failure) on a 1.8 mm mesh (and the baseline's again on 1.2 mm, the discretisation mode),
+# one virtual specimen per case on a 1.5 mm mesh, 13 ms simulated instead of 25, and the cord
+# subcycled (impact.subcycle 3; within 0.005% of the unsubcycled maximum deformation at 0.8 mm).
+# The 16 blind cases, the candidates and the decision rule are the full configuration's. Records
+# of the experiments run on top of it are in config/experiments/.
 meshes:
   builds:                    # config.yaml's list plus the 1.8 and 1.5 mm meshes (0.7 mm
-                             # indentation: config/gap_indentation.yaml's virtual mesh)
+                             # indentation: config/experiments/gap_indentation.yaml's
+                             # virtual mesh)
     - {case: indentation, element_size_mm: 0.8, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 0.6, pia_thickness_mm: 0.13, symmetry: quarter}
     - {case: indentation, element_size_mm: 0.45, pia_thickness_mm: 0.13, symmetry: quarter}
@@ -35,6 +37,7 @@ impact:                      # library and virtual runs alike
                              # (the phase analysis ends there); the full stage keeps 25 ms
 
 gap:
+  enabled: true              # config.yaml's default run leaves the gap stage out
   cases:
     impact_pellets: [I, II]  # I calibrates, II is held out
     indentation_rates_per_s: []
@@ -42,11 +45,11 @@ gap:
     impact_mesh: impact_h1.8_t0.13_quarter   # 1,248 elements
     n_runs: 8                # >= d + 2 for a 3-parameter effect + velocity
     n_runs_by_effect:        # pia_failure's threshold response: 8 runs emulated it to 6% of the
-      pia_failure: 24        #   peak (docs/gap.md, "The mid-size blind suite"); 32 runs more
+      pia_failure: 24        #   peak; 32 runs more (docs/notes/2026-12-gap-runs.md, "A fourth run")
     n_baseline: 4
     n_validation: 1
     refinement:              # the baseline's runs again on 1.2 mm: the discretisation mode
-      impact_mesh: impact_h1.2_t0.13_quarter   # (docs/gap.md, "A fifth run")
+      impact_mesh: impact_h1.2_t0.13_quarter   # (docs/notes/2026-12-gap-runs.md, "A fifth run")
     impact_window_ms: 12.0
   nuisance:
     friction: [0.1, 0.1]     # the paper's value, not varied (cost: one more library dimension)

@@ -1,4 +1,5 @@
-# CI smoke run: overlays config/config.yaml (Snakemake merges --configfile on top of it;
+# CI smoke run, every rule coarse and short (`snakemake -j2 --configfile config/smoke.yaml`).
+# It overlays config/config.yaml (Snakemake merges --configfile on top of it;
 # mappings merge key by key, lists are replaced). Every rule runs, on coarse meshes and short
 # runs; nothing here is a study result.
 
@@ -47,6 +48,7 @@ indentation:                 # coarse, short: every rule, nothing here is a stud
     checkpoint_compression: 0.1
 
 gap:                         # coarse and few: every gap rule runs; nothing here is a result
+  enabled: true              # config.yaml's default run leaves the gap stage out; CI runs it
   candidates: [cord_damage]  # one candidate (the blind cases' effect): CI cost
   cases:
     impact_pellets: [I, II]  # I calibrates, II is held out

@@ -1,5 +1,6 @@
-"""Configuration overlays shipped in config/ stay valid against the full configuration: their dry
-run plans the jobs they are documented to run."""
+"""Configuration overlays shipped in config/ (what a user picks) and config/experiments/ (records
+of past experiments) stay valid against the full configuration: their dry run plans the jobs
+they are documented to run."""
 
 import subprocess
 
@@ -22,11 +23,48 @@ def planned_gap_jobs(smoke_dir, overlays):
     return {rule: jobs.get(rule) for rule in GAP_RULES}
 
 
-@pytest.mark.parametrize("extra", [[], ["config/gap_blind_fresh.yaml"],
-                                   ["config/gap_blind_third.yaml", "config/gap_anisotropic.yaml",
-                                    "config/gap_pair_margin.yaml"],
-                                   ["config/gap_blind_fourth.yaml"],
-                                   ["config/gap_blind_fifth.yaml"]])
+EXPERIMENTS = "config/experiments"
+
+
+def planned_jobs(smoke_dir, overlays, targets=(), force=False):
+    """Jobs per rule of the dry run with these config overlays (none: config/config.yaml alone)
+    of ``targets`` (none: `rule all`), every job of their DAG with ``force``."""
+    cmd = ["snakemake", "-n", *(["--forceall"] if force else [])]
+    if overlays:
+        cmd += ["--configfile", *overlays]
+    out = subprocess.run([*cmd, "--", *targets], cwd=smoke_dir, capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    return parse_job_stats(out.stdout + out.stderr)
+
+
+def test_default_run_is_the_papers_stages_without_the_gap_stage(smoke_dir):
+    """`snakemake -j2` with no config file (config/config.yaml: gap.enabled false) plans the
+    paper's stages and no gap job, as config/paper.yaml does; config/smoke.yaml turns the gap
+    stage on for CI, and config/gap_medium.yaml and config/gap_full.yaml for a user."""
+    for overlays in ([], ["config/paper.yaml"]):
+        jobs = planned_jobs(smoke_dir, overlays, force=True)
+        assert "impact_run" in jobs and "report" in jobs, jobs
+        assert not [rule for rule in jobs if rule.startswith("gap_")], (overlays, jobs)
+    for overlay in ("config/smoke.yaml", "config/gap_medium.yaml", "config/gap_full.yaml"):
+        jobs = planned_jobs(smoke_dir, [overlay], force=True)
+        assert jobs.get("gap_blind_summary") == 1, (overlay, jobs)
+
+
+def test_full_gap_overlay_plans_the_690_run_library(smoke_dir):
+    """config/gap_full.yaml: the gap stage of config/config.yaml switched on, 690 library runs
+    (docs/gap.md, "Cost") and the 16 blind cases."""
+    jobs = planned_jobs(smoke_dir, ["config/gap_full.yaml"], ["results/tables/gap_blind.csv"])
+    assert {rule: jobs.get(rule) for rule in GAP_RULES} == {
+        "gap_library_run": 690, "gap_virtual": 16, "gap_diagnose_blind": 16,
+        "gap_blind_summary": 1}
+
+
+@pytest.mark.parametrize("extra", [[], [f"{EXPERIMENTS}/gap_blind_fresh.yaml"],
+                                   [f"{EXPERIMENTS}/gap_blind_third.yaml",
+                                    f"{EXPERIMENTS}/gap_anisotropic.yaml",
+                                    f"{EXPERIMENTS}/gap_pair_margin.yaml"],
+                                   [f"{EXPERIMENTS}/gap_blind_fourth.yaml"],
+                                   [f"{EXPERIMENTS}/gap_blind_fifth.yaml"]])
 def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir, extra):
     """config/gap_medium.yaml (docs/gap.md): 16 blind cases, each one virtual job and one
     diagnosis, and per case of 2 pellets 4 baseline, 3 candidates x 8, pia_failure 24 and 5
@@ -38,14 +76,14 @@ def test_mid_size_gap_overlay_plans_the_blind_suite(smoke_dir, extra):
         "gap_blind_summary": 1}
 
 
-@pytest.mark.parametrize("extra", [[], ["config/gap_deep_indentation.yaml"]])
+@pytest.mark.parametrize("extra", [[], [f"{EXPERIMENTS}/gap_deep_indentation.yaml"]])
 def test_indentation_overlay_adds_the_indentation_library_to_the_mid_size_suite(smoke_dir,
                                                                                 extra):
-    """config/gap_indentation.yaml on gap_medium.yaml: the impact library's 124 runs and, for the
-    one indentation rate, 4 baseline, 3 candidates x 8, pia_failure 24 and 5 validation runs and
-    the baseline's 5 again on the refinement mesh (62 more); 16 virtual jobs and diagnoses; the
-    same with the deeper indentation on finer meshes (the tenth run)."""
-    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml", "config/gap_indentation.yaml",
-                                        *extra]) == {
+    """config/experiments/gap_indentation.yaml on gap_medium.yaml: the impact library's 124 runs
+    and, for the one indentation rate, 4 baseline, 3 candidates x 8, pia_failure 24 and 5
+    validation runs and the baseline's 5 again on the refinement mesh (62 more); 16 virtual jobs
+    and diagnoses; the same with the deeper indentation on finer meshes (the tenth run)."""
+    assert planned_gap_jobs(smoke_dir, ["config/gap_medium.yaml",
+                                        f"{EXPERIMENTS}/gap_indentation.yaml", *extra]) == {
         "gap_library_run": 186, "gap_virtual": 16, "gap_diagnose_blind": 16,
         "gap_blind_summary": 1}

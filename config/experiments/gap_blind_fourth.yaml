@@ -1,7 +1,7 @@
 # A fourth blind suite on config/gap_medium.yaml: the same 16 compositions with seeds 401-416,
 # generated after the default and the options of the third suite's run were fixed, to check them
-# on data none of them was chosen on (docs/gap.md, "A seventh run"):
-#   snakemake -j2 --configfile config/gap_medium.yaml config/gap_blind_fourth.yaml -- \
+# on data none of them was chosen on (docs/notes/2026-12-gap-runs.md, "A seventh run"):
+#   snakemake -j2 --configfile config/gap_medium.yaml config/experiments/gap_blind_fourth.yaml -- \
 #       results/tables/gap_blind.csv
 # The library is gap_medium's and is reused; only the 16 virtual jobs and their diagnoses run.
 # Its tables overwrite the other suites' (results/tables/gap_blind*.csv); the case folders differ.

@@ -1,8 +1,8 @@
 # A fifth blind suite on config/gap_medium.yaml: the same 16 compositions with seeds 501-516,
 # generated at 5df7e4c with the library rebuilt at that commit, to check the default diagnosis
 # (isotropic emulators, pair_margin 0, the pooled gap, 0.5% or twice the noise floor) on data
-# it was never looked at with (docs/gap.md, "An eleventh run"):
-#   snakemake -j2 --configfile config/gap_medium.yaml config/gap_blind_fifth.yaml -- \
+# it was never looked at with (docs/notes/2026-12-gap-runs.md, "An eleventh run"):
+#   snakemake -j2 --configfile config/gap_medium.yaml config/experiments/gap_blind_fifth.yaml -- \
 #       results/tables/gap_blind.csv results/tables/gap_emulator.csv results/tables/gap_paper.csv
 # Its tables overwrite the other suites' (results/tables/gap_blind*.csv); the case folders differ.
 gap:

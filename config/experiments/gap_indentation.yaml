@@ -1,10 +1,11 @@
-# The indentation channel added to the mid-size suite (docs/gap.md, "A ninth run"): the third
-# suite's 16 cases (seeds 301-316: the same hidden effects and the same impact trials, since the
-# indentation trials are drawn after them) with a 50 /s indentation curve to 72% compression in
-# the calibration. Cord damage (Ogden-Roxburgh) leaves a monotonic loading curve unchanged and pia
-# tearing does not, so this channel is what should tell them apart on the impact trajectory:
+# The indentation channel added to the mid-size suite (docs/notes/2026-12-gap-runs.md, "A ninth
+# run"): the third suite's 16 cases (seeds 301-316: the same hidden effects and the same impact
+# trials, since the indentation trials are drawn after them) with a 50 /s indentation curve to
+# 72% compression in the calibration. Cord damage (Ogden-Roxburgh) leaves a monotonic loading
+# curve unchanged and pia tearing does not, so this channel is what should tell them apart on the
+# impact trajectory:
 #   snakemake -j2 --rerun-triggers mtime --configfile config/gap_medium.yaml \
-#       config/gap_indentation.yaml -- results/tables/gap_blind.csv
+#       config/experiments/gap_indentation.yaml -- results/tables/gap_blind.csv
 # The impact library is gap_medium's and is reused; the indentation library (its 0.8 mm mesh,
 # the baseline again on 0.6 mm, the virtual trials on 0.7 mm: between them, as the impact
 # channel's 1.8 / 1.2 / 1.5 mm) and the 16 virtual jobs and diagnoses run. Its tables overwrite

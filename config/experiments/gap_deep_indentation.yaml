@@ -1,10 +1,12 @@
-# The tenth run's overlay (docs/gap.md, "A tenth run"), on gap_medium.yaml and
-# gap_indentation.yaml: the same 16 cases and seeds (301-316) with the indentation curve taken
-# to 85% compression instead of 72%, past the impact's (79% for pellet II), so that a pia tear
-# that starts near the impact's peak deformation, the kind the impact trajectory confuses with
-# cord damage, also shows on the indentation loading curve, which cord damage leaves unchanged.
+# The tenth run's overlay (docs/notes/2026-12-gap-runs.md, "A tenth run"), on
+# config/gap_medium.yaml and config/experiments/gap_indentation.yaml: the same 16 cases and seeds
+# (301-316) with the indentation curve taken to 85% compression instead of 72%, past the impact's
+# (79% for pellet II), so that a pia tear that starts near the impact's peak deformation, the kind
+# the impact trajectory confuses with cord damage, also shows on the indentation loading curve,
+# which cord damage leaves unchanged.
 #   snakemake -j2 --rerun-triggers mtime --configfile config/gap_medium.yaml \
-#       config/gap_indentation.yaml config/gap_deep_indentation.yaml -- results/tables/gap_blind.csv
+#       config/experiments/gap_indentation.yaml config/experiments/gap_deep_indentation.yaml \
+#       -- results/tables/gap_blind.csv
 # The library's indentation runs move to the 0.7 mm mesh (the 0.8 mm one overstates a tear near
 # its onset about five-fold: "A ninth run"), the baseline's again on 0.45 mm (the mode), the
 # virtual trials on 0.6 mm (between them). The impact library is reused. Its indentation runs

@@ -1,7 +1,7 @@
 # A second blind suite on config/gap_medium.yaml: the same 16 compositions of hidden effects with
 # new seeds (so new drawn values, specimens, noise and offsets), to check on data never looked at
-# a setting read off the first suite (docs/gap.md, "A fifth run"):
-#   snakemake -j2 --configfile config/gap_medium.yaml config/gap_blind_fresh.yaml -- \
+# a setting read off the first suite (docs/notes/2026-12-gap-runs.md, "A fifth run"):
+#   snakemake -j2 --configfile config/gap_medium.yaml config/experiments/gap_blind_fresh.yaml -- \
 #       results/tables/gap_blind.csv
 # The library is gap_medium's and is reused; only the 16 virtual jobs and their diagnoses run.
 # Its tables overwrite the first suite's (results/tables/gap_blind*.csv); the case folders differ.

@@ -1,7 +1,7 @@
 # A third blind suite on config/gap_medium.yaml: the same 16 compositions with seeds 301-316, to
-# check on data never looked at the rules chosen after the first two suites (docs/gap.md, "A sixth
-# run"):
-#   snakemake -j2 --configfile config/gap_medium.yaml config/gap_blind_third.yaml -- \
+# check on data never looked at the rules chosen after the first two suites
+# (docs/notes/2026-12-gap-runs.md, "A sixth run"):
+#   snakemake -j2 --configfile config/gap_medium.yaml config/experiments/gap_blind_third.yaml -- \
 #       results/tables/gap_blind.csv
 # The library is gap_medium's and is reused; only the 16 virtual jobs and their diagnoses run.
 # Its tables overwrite the other suites' (results/tables/gap_blind*.csv); the case folders differ.
