@@ -58,7 +58,7 @@ INPUTS = [*TABLES.values(), "results/figures/fig4.png", "results/figures/fig4.pd
 ASSUMPTIONS = pd.DataFrame({"quantity": ["qlv_reading", "cord_density"],
                             "value": ["overstress", "1040"], "unit": ["", "kg/m^3"],
                             "reason": ["evidence <b>here</b>", "not stated"],
-                            "source": ["fits", "DESIGN.md"]})
+                            "source": ["fits", "docs/design.md"]})
 
 
 def page(tree, inputs=INPUTS, **overrides) -> str:

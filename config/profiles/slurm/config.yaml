@@ -6,7 +6,7 @@
 # Per-rule threads, memory (mem_mb) and wall-time limit (runtime, minutes) for every rule in
 # workflow/rules/*.smk. Sized from the smoke and study runs on the 2-core development machine
 # (results/benchmarks/**: s, max_rss) with a 2-4x margin; simulations are bitwise identical for
-# any thread count (DESIGN.md 5), so their threads are a speed choice only. A rule missing here
+# any thread count (docs/design.md), so their threads are a speed choice only. A rule missing here
 # falls back to default-resources.
 executor: slurm
 jobs: 100

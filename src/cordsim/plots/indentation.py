@@ -1,7 +1,7 @@
 """Fig. 6: indenter force vs transverse compression at the three nominal rates.
 
 One colour per rate, solid for the default QLV reading and dashed for the other, so the reading
-question (DESIGN.md section 3) can be judged by eye. Experimental mean +- SD corridors are drawn
+question (docs/design.md) can be judged by eye. Experimental mean +- SD corridors are drawn
 only from digitised curves in ``data/experimental/indentation/`` (never generated data); when there
 are none the figure says so. A vertical line marks the compression above which the paper reports
 the model stiffer than the experiment (60%: damage and pia tearing, not modelled).

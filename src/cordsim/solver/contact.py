@@ -1,4 +1,4 @@
-"""Node-to-rigid-surface penalty contact with Coulomb friction (DESIGN.md section 5, "Contact").
+"""Node-to-rigid-surface penalty contact with Coulomb friction (docs/design.md, "Contact").
 
 A :class:`ContactPair` ties a set of mesh nodes (the outer surface) to one rigid body's analytic
 surface. Each cycle, for every node that penetrates (signed distance d < 0, gap g = -d):
