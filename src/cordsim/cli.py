@@ -1,11 +1,14 @@
 """Command line: ``cordsim run SCENARIO.yaml`` runs a model described in a file and writes its
-results dataset (netCDF, atomically); ``cordsim diagnose EXPERIMENT_DIR --out OUT_DIR`` runs the
-sim-to-real gap diagnosis on digitised (or virtual) curves; ``cordsim virtual-experiment --effect
-NAME [--params K=V ...] --seed N --out DIR`` makes a virtual data set with a hidden effect
-(docs/gap.md). Subcommands are registered in :data:`COMMANDS`; a bad value stops with one line
-naming the option, the value and what is allowed (exit status 2).
+results dataset (netCDF); ``cordsim diagnose EXPERIMENT_DIR --out OUT_DIR`` runs the sim-to-real
+gap diagnosis on digitised (or virtual) curves; ``cordsim virtual-experiment --effect NAME
+[--params K=V ...] --seed N --out DIR`` makes a virtual data set with a hidden effect
+(docs/gap.md). Subcommands are registered in :data:`COMMANDS`, each with what it does and an
+example for its ``--help``. A user error (a bad value, an unknown or missing key, a YAML syntax
+error, a missing file) stops with one line ``cordsim <command>: error: ...`` naming the file,
+key or option and the value (exit status 2); a failed simulation with one line naming what
+failed, where and when (exit status 1).
 
-Scenario file (unit suffixes as everywhere in the configuration)::
+Scenario file (unit suffixes as everywhere in the configuration; examples/box_compression.yaml)::
 
     mesh: {box: {size_mm: [2, 2, 10], divisions: [2, 2, 10]}}   # or {path: mesh.npz}
     parts: {box: {formulation: full, material: {model: linear_elastic, E_Pa: 1.0e+6,
@@ -20,82 +23,156 @@ Scenario file (unit suffixes as everywhere in the configuration)::
 from __future__ import annotations
 
 import argparse
+import math
 import sys
-from collections.abc import Callable, Mapping
+import textwrap
+from collections.abc import Callable, Collection, Mapping
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import yaml
 
+from cordsim.solver.errors import SimulationError
 from cordsim.units import si_mapping
 
-_TOP_KEYS = {"mesh", "parts", "bcs", "run", "output"}
+_REQUIRED = ("mesh", "parts", "run", "output")
+_TOP_KEYS = {*_REQUIRED, "bcs"}
 _BC_VALUE = {"velocity": "value_m_s", "displacement": "value_mm"}
+_ENGINE_KEYS = {"dt_safety", "bulk_q1", "bulk_q2", "target_dt", "gravity"}
+_SETTINGS_KEYS = {"end_time", "output_interval", "field_times", "energy_tolerance",
+                  "max_cycles"}
 
 
-def _require(section: Mapping, allowed: set[str], where: str) -> None:
-    unknown = set(section) - allowed
+def _mapping(section: Any, where: str) -> Mapping[str, Any]:
+    if not isinstance(section, Mapping):
+        raise ValueError(f"{where} = {section!r}; allowed: a mapping (key: value)")
+    return section
+
+
+def _keys(section: Any, where: str, allowed: Collection[str],
+          required: Collection[str] = ()) -> Mapping[str, Any]:
+    """``section``, checked to be a mapping with only ``allowed`` keys and every ``required``."""
+    unknown = set(_mapping(section, where)) - set(allowed)
     if unknown:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+    missing = [k for k in required if k not in section]
+    if missing:
+        raise ValueError(f"{where}: missing keys {missing}")
+    return section
 
 
-def _mesh(spec: Mapping[str, Any]):
-    _require(spec, {"box", "path"}, "mesh")
+def _numbers(section: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """``section`` in SI (unit suffixes dropped), every value checked to be a finite number or a
+    list of them."""
+    for key, value in section.items():
+        for v in value if isinstance(value, list) else [value]:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"{where}.{key} = {value!r}; allowed: a finite number "
+                                 "(or a list of them)")
+    return si_mapping(section)
+
+
+def _mesh(spec: Any):
+    spec = _keys(spec, "mesh", {"box", "path"})
+    if len(spec) != 1:
+        raise ValueError(f"mesh: {sorted(spec)}; allowed: one of 'box', 'path'")
     if "path" in spec:
         from cordsim.mesh import load
         return load(spec["path"])
     from cordsim.solver.boxmesh import box_mesh
-    box = spec["box"]
-    _require(box, {"size_mm", "divisions"}, "mesh.box")
-    return box_mesh(tuple(si_mapping(box)["size"]), tuple(box["divisions"]))
+    box = _numbers(_keys(spec["box"], "mesh.box", {"size_mm", "divisions"},
+                         {"size_mm", "divisions"}), "mesh.box")
+    for key in ("size", "divisions"):
+        if not isinstance(box[key], list) or len(box[key]) != 3:
+            raise ValueError(f"mesh.box.{key}: {box[key]!r}; allowed: a list of 3 numbers")
+    return box_mesh(tuple(box["size"]), tuple(box["divisions"]))
 
 
-def _bcs(mesh, specs: list[Mapping[str, Any]]):
-    from cordsim.solver.model import NodalBC
+def _parts(specs: Any) -> dict[str, Any]:
+    from cordsim.materials import build
+    from cordsim.solver.model import PartSpec
+    parts = {}
+    for name, p in _mapping(specs, "parts").items():
+        where = f"parts.{name}"
+        p = _keys(p, where, {"formulation", "material", "hourglass_coefficient"}, {"material"})
+        parts[name] = PartSpec(build(p["material"], f"{where}.material"),
+                               p.get("formulation", "full"), p.get("hourglass_coefficient", 0.1))
+    return parts
+
+
+def _bcs(mesh, specs: Any) -> list:
+    from cordsim.solver.model import BC_KINDS, NodalBC
+    if not isinstance(specs, list):
+        raise ValueError(f"bcs = {specs!r}; allowed: a list of boundary conditions")
     out = []
     for i, bc in enumerate(specs):
-        kind = bc.get("kind", "fixed")
-        allowed = {"node_set", "components", "kind"} | ({_BC_VALUE[kind]} if kind in _BC_VALUE
-                                                         else set())
-        _require(bc, allowed, f"bcs[{i}]")
+        where = f"bcs[{i}]"
+        kind = bc.get("kind", "fixed") if isinstance(bc, Mapping) else None
+        if kind not in BC_KINDS:
+            raise ValueError(f"{where}.kind = {kind!r}; allowed: {BC_KINDS}")
+        value_key = {_BC_VALUE[kind]} if kind in _BC_VALUE else set()
+        _keys(bc, where, {"node_set", "components", "kind"} | value_key,
+              {"node_set", "components"} | value_key)
         if bc["node_set"] not in mesh.node_sets:
-            raise ValueError(f"bcs[{i}].node_set = {bc['node_set']!r}; allowed: "
+            raise ValueError(f"{where}.node_set = {bc['node_set']!r}; allowed: "
                              f"{sorted(mesh.node_sets)}")
+        try:
+            components = tuple(bc["components"])
+        except TypeError:
+            raise ValueError(f"{where}.components = {bc['components']!r}; allowed: a list of "
+                             "0, 1, 2") from None
         fn = None
-        if kind in _BC_VALUE:
-            value = si_mapping({_BC_VALUE[kind]: bc[_BC_VALUE[kind]]})["value"]
+        if value_key:
+            value = _numbers({k: bc[k] for k in value_key}, where)["value"]
             fn = (lambda t, v=value: v)
-        out.append(NodalBC(mesh.node_sets[bc["node_set"]], tuple(bc["components"]), kind, fn))
+        out.append(NodalBC(mesh.node_sets[bc["node_set"]], components, kind, fn))
     return out
 
 
-def run_scenario(path: str) -> str:
-    """Build, run and write the scenario in ``path``; returns the output path."""
-    from cordsim.io import write_netcdf
-    from cordsim.materials import build
-    from cordsim.solver.dynamics import run_dynamic
+def _model(cfg: Mapping[str, Any]):
+    """The engine and run settings of a scenario (``cfg``: its top-level keys checked)."""
     from cordsim.solver.engine import Engine
-    from cordsim.solver.model import PartSpec, RunSettings
+    from cordsim.solver.model import RunSettings
+    mesh = _mesh(cfg["mesh"])
+    parts = _parts(cfg["parts"])
+    bcs = _bcs(mesh, cfg.get("bcs", []))
+    run = _numbers(_mapping(cfg["run"], "run"), "run")
+    unknown = set(run) - _ENGINE_KEYS - _SETTINGS_KEYS
+    if unknown:
+        raise ValueError(f"run: unknown keys {sorted(unknown)} (unit suffixes dropped); allowed: "
+                         f"{sorted(_ENGINE_KEYS | _SETTINGS_KEYS)}")
+    try:
+        settings = RunSettings(**{k: v for k, v in run.items() if k in _SETTINGS_KEYS})
+        eng = Engine(mesh, parts, bcs=bcs, **{k: v for k, v in run.items() if k in _ENGINE_KEYS})
+    except ValueError as err:
+        raise ValueError(f"run (values in SI): {err}") from None
+    return eng, settings
+
+
+def run_scenario(path: str) -> str:
+    """Build, run and write the scenario in ``path``; returns the output path. Any earlier
+    result at the output path is removed before anything else, and the new one is written
+    (atomically) only when the run has finished, so a failed run leaves no result."""
+    from cordsim.io import write_netcdf
+    from cordsim.solver.dynamics import run_dynamic
 
     with open(path) as fh:
         cfg = yaml.safe_load(fh)
-    _require(cfg, _TOP_KEYS, path)
-    mesh = _mesh(cfg["mesh"])
-    parts = {}
-    for name, p in cfg["parts"].items():
-        _require(p, {"formulation", "material", "hourglass_coefficient"}, f"parts.{name}")
-        parts[name] = PartSpec(build(p["material"], f"parts.{name}.material"),
-                               p.get("formulation", "full"), p.get("hourglass_coefficient", 0.1))
-    run = si_mapping(cfg["run"])
-    engine_keys = {"dt_safety", "bulk_q1", "bulk_q2", "target_dt", "gravity"}
-    settings_keys = {"end_time", "output_interval", "field_times", "energy_tolerance",
-                     "max_cycles"}
-    _require(run, engine_keys | settings_keys, "run (unit suffixes dropped)")
-    eng = Engine(mesh, parts, bcs=_bcs(mesh, cfg.get("bcs", [])),
-                 **{k: v for k, v in run.items() if k in engine_keys})
-    ds = run_dynamic(eng, RunSettings(**{k: v for k, v in run.items() if k in settings_keys}))
+    output = cfg.get("output") if isinstance(cfg, Mapping) else None
+    if not isinstance(output, str):
+        raise ValueError(f"{path}: output = {output!r}; allowed: the path of the results file "
+                         "(.nc)")
+    Path(output).unlink(missing_ok=True)
+    _keys(cfg, path, _TOP_KEYS, _REQUIRED)
+    try:
+        eng, settings = _model(cfg)
+    except ValueError as err:
+        raise ValueError(f"{path}: {err}") from None
+    ds = run_dynamic(eng, settings)
     ds.attrs["scenario"] = yaml.safe_dump(cfg)
-    write_netcdf(ds, cfg["output"])
-    return cfg["output"]
+    write_netcdf(ds, output)
+    return output
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -103,33 +180,30 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_run(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", metavar="SCENARIO",
+                   help="scenario file (YAML) with keys mesh, parts, bcs, run and output "
+                        "(format: examples/box_compression.yaml, examples/README.md)")
+
+
 def _add_config(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--config", action="append", default=[], metavar="FILE",
-                   help="configuration file(s), merged in order (default config/config.yaml)")
+    p.add_argument("--config", nargs="+", action="extend", default=[], metavar="FILE",
+                   help="configuration file(s), merged in order like Snakemake's --configfile "
+                        "(default config/config.yaml; an overlay needs it first: --config "
+                        "config/config.yaml config/smoke.yaml)")
 
 
 def _add_diagnose(p: argparse.ArgumentParser) -> None:
-    p.add_argument("experiment_dir", help="folder with impact/*.csv and/or indentation/*.csv")
+    p.add_argument("experiment_dir", metavar="EXPERIMENT_DIR",
+                   help="folder with impact/*.csv and/or indentation/*.csv "
+                        "(schema: data/experimental/README.md)")
     p.add_argument("--out", required=True, help="folder for gap_report.json, .md and figures")
     p.add_argument("--library", default=None,
                    help="folder of library runs (default results/gap/library)")
     _add_config(p)
 
 
-def _reported(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
-    """A handler whose ValueError (bad option or input) becomes one line and exit status 2."""
-    def run(args: argparse.Namespace) -> int:
-        try:
-            return handler(args)
-        except ValueError as err:
-            print(f"cordsim {args.command}: error: {err}", file=sys.stderr)
-            return 2
-    return run
-
-
 def _cmd_diagnose(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from cordsim.gap import pipeline
     if not Path(args.experiment_dir).is_dir():
         raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
@@ -172,23 +246,101 @@ def _cmd_virtual(args: argparse.Namespace) -> int:
     return 0
 
 
-#: subcommand name -> (help, argument adder, handler)
-COMMANDS: dict[str, tuple[str, Callable, Callable]] = {
-    "run": ("run a scenario file", lambda p: p.add_argument("scenario"), _cmd_run),
-    "diagnose": ("sim-to-real gap diagnosis of an experiment folder", _add_diagnose,
-                 _reported(_cmd_diagnose)),
-    "virtual-experiment": ("virtual trials with a hidden effect (labelled virtual)",
-                           _add_virtual, _reported(_cmd_virtual)),
+def _yaml_error(err: yaml.YAMLError) -> str:
+    """A YAML syntax error in one line: file, line, column and the problem."""
+    mark, problem = getattr(err, "problem_mark", None), getattr(err, "problem", None)
+    if mark is None or problem is None:
+        return "YAML error: " + " ".join(str(err).split())
+    return f"{mark.name}: YAML syntax error at line {mark.line + 1}, column {mark.column + 1}: " \
+           f"{problem}"
+
+
+def _reported(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """A handler whose user errors (a bad value, a YAML syntax error, a file that cannot be
+    read) become one line and exit status 2, and whose failed simulation one line and exit
+    status 1: no traceback."""
+    def fail(args: argparse.Namespace, message: str, status: int = 2) -> int:
+        print(f"cordsim {args.command}: error: {message}", file=sys.stderr)
+        return status
+
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return handler(args)
+        except SimulationError as err:
+            return fail(args, f"the simulation failed: {err}", 1)
+        except yaml.YAMLError as err:
+            return fail(args, _yaml_error(err))
+        except OSError as err:
+            return fail(args, f"{err.filename}: {err.strerror}" if err.filename else str(err))
+        except ValueError as err:
+            return fail(args, str(err))
+    return run
+
+
+@dataclass(frozen=True)
+class Command:
+    """A subcommand: its line in ``cordsim --help``, what it does and an example (its own
+    ``--help``), the function adding its arguments and its handler."""
+
+    summary: str
+    description: str
+    example: str
+    arguments: Callable[[argparse.ArgumentParser], None]
+    handler: Callable[[argparse.Namespace], int]
+
+
+#: subcommand name -> its :class:`Command`
+COMMANDS: dict[str, Command] = {
+    "run": Command(
+        "run a scenario file (a model of your own) and write its results dataset",
+        "Build the model a scenario file describes (mesh, parts with their materials, boundary\n"
+        "conditions, run controls; units in the key names: size_mm, end_time_ms), run it with\n"
+        "the explicit dynamic solver and write the results dataset (netCDF: histories, fields,\n"
+        "units and long names) to the file's `output`. An earlier result there is removed first\n"
+        "and the new one appears only when the run has finished, so a failed run leaves none.\n"
+        "In a terminal a bar shows the progress.",
+        "cordsim run examples/box_compression.yaml   # -> results/examples/box_compression.nc",
+        _add_run, _cmd_run),
+    "diagnose": Command(
+        "sim-to-real gap diagnosis of an experiment folder",
+        "Compare the model with the curves of an experiment folder and say where the gap lies,\n"
+        "which unmodelled effect explains it (or none, or unexplained) and how far it shrinks\n"
+        "once the effect is added (docs/gap.md); writes gap_report.json, .md and figures to\n"
+        "--out. Needs a library of model runs (results/gap/library, built by the workflow;\n"
+        "examples/README.md says how to build a small one) and the configuration it was built\n"
+        "with.",
+        "snakemake -j2 --configfile config/smoke.yaml -- gap_emulator_check   # demo library\n"
+        "cordsim diagnose examples/diagnose --out results/gap/example \\\n"
+        "    --config config/config.yaml config/smoke.yaml",
+        _add_diagnose, _cmd_diagnose),
+    "virtual-experiment": Command(
+        "virtual trials with a hidden effect (labelled virtual)",
+        "Run the model with a hidden effect (or none) on the configured virtual meshes and\n"
+        "write its curves as an experiment folder in the data/experimental schema, every row\n"
+        "labelled source = virtual, to OUT/experiment, and the hidden truth to OUT/truth (which\n"
+        "`cordsim diagnose` never reads): a test of the diagnosis with a known answer.",
+        "cordsim virtual-experiment --effect cord_damage --params softening=0.4 --seed 3 \\\n"
+        "    --out /tmp/v\n"
+        "cordsim diagnose /tmp/v/experiment --out /tmp/v/report",
+        _add_virtual, _cmd_virtual),
 }
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="cordsim")
-    sub = ap.add_subparsers(dest="command", required=True)
-    for name, (help_, add, handler) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_)
-        add(p)
-        p.set_defaults(handler=handler)
+    ap = argparse.ArgumentParser(
+        prog="cordsim", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Spinal cord impact FE model: run a scenario, diagnose the sim-to-real gap\n"
+                    "of experiment curves, make virtual experiments. The study itself runs\n"
+                    "with snakemake (README.md).",
+        epilog="example:\n  cordsim run examples/box_compression.yaml\n"
+               "`cordsim COMMAND --help` says what each command does, with an example.")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, cmd in COMMANDS.items():
+        p = sub.add_parser(name, help=cmd.summary, description=cmd.description,
+                           epilog="example:\n" + textwrap.indent(cmd.example, "  "),
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        cmd.arguments(p)
+        p.set_defaults(handler=_reported(cmd.handler))
     args = ap.parse_args(argv)
     return args.handler(args)
 

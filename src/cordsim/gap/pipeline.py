@@ -92,8 +92,11 @@ def load_library(library_dir: str | Path) -> dict[str, xr.Dataset]:
     """Every library run in ``library_dir`` by run name."""
     files = sorted(Path(library_dir).glob("*.nc"))
     if not files:
-        raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); run "
-                         "`snakemake gap_emulator_check` (builds every library run) first")
+        raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); build "
+                         "one: to try the command, the coarse demo library `snakemake -j2 "
+                         "--configfile config/smoke.yaml -- gap_emulator_check` (then diagnose "
+                         "with --config config/config.yaml config/smoke.yaml); for real use, "
+                         "`--configfile config/gap_medium.yaml` (hours; examples/README.md)")
     return read_library(files)
 
 

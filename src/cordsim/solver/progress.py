@@ -47,15 +47,16 @@ def _duration(seconds: float) -> str:
 
 class Progress:
     """Report ``update(cycle, t)`` against ``end_time`` (simulated seconds). ``enabled`` is the
-    terminal bar's switch (``None``: if ``stream`` is a terminal); the log lines do not depend
-    on it. ``clock`` (wall seconds) is replaceable for tests."""
+    terminal bar's switch (``None``: if ``stream``, default stderr, is a terminal); the log
+    lines do not depend on it. ``clock`` (wall seconds) is replaceable for tests."""
 
     def __init__(self, end_time: float, enabled: bool | None = None,
-                 stream: TextIO = sys.stderr, label: str = "run",
+                 stream: TextIO | None = None, label: str = "run",
                  log_interval: float | None = None,
                  clock: Callable[[], float] = time.monotonic) -> None:
-        self.end_time, self.stream, self.label, self.clock = end_time, stream, label, clock
-        self.bar = stream.isatty() if enabled is None else enabled
+        self.stream = sys.stderr if stream is None else stream  # the current one, not import's
+        self.end_time, self.label, self.clock = end_time, label, clock
+        self.bar = self.stream.isatty() if enabled is None else enabled
         self.log_interval = _log_interval_from_env() if log_interval is None else log_interval
         self.start = self.last_bar = self.last_log = clock()
 
