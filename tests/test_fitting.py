@@ -27,7 +27,7 @@ def with_reading(reading):
 
 
 def test_elastic_small_strain_modulus_is_3_mu0():
-    # E = 3 mu0 = 1.5 mu alpha (DESIGN.md 3); at 0.1% strain the secant differs by O(strain).
+    # E = 3 mu0 = 1.5 mu alpha (docs/design.md, Materials); at 0.1% strain the secant differs by O(strain).
     ds = f.incompressible_response({**CORD, "viscoelastic": None}, 1.0, -1e-3, 10)
     secant = ds["nominal_stress"].values[-1] / ds["engineering_strain"].values[-1]
     assert secant == pytest.approx(1.5 * 209.0 * 7.52, rel=1e-2)
@@ -210,8 +210,7 @@ def test_pia_recovery_from_a_noisy_virtual_tension_curve():
 
 def test_single_element_and_incompressible_responses_agree():
     # nu = 0.499 vs incompressible and the materials package's choice of relaxed stress measure
-    # (DESIGN.md 3: 0.3-3.6% between measures) bound the difference: 1% elastic, 5% with QLV.
-    pytest.importorskip("cordsim.materials.uniaxial")
+    # (docs/design.md, Materials: 0.3-3.6% between measures) bound the difference: 1% elastic, 5% with QLV.
     for spec, tol in (({**CORD, "viscoelastic": None}, 0.01), (CORD, 0.05)):
         a = f.single_element_response(spec, 2.83, -0.4, 200)["nominal_stress"].values
         b = f.incompressible_response(spec, 2.83, -0.4, 200)["nominal_stress"].values
@@ -353,7 +352,6 @@ def test_fit_through_the_single_element_model_recovers_table1():
     # Curves from the closed form (independent code), fitted with the materials package's
     # single-element response (nu = 0.499, which differs from incompressible by < 0.5% in
     # stress): mu and alpha within 2%, and the fitted single-element curves within 1% of the data.
-    pytest.importorskip("cordsim.materials.uniaxial")
     spec = {**CORD, "viscoelastic": {"reading": "overstress", "prony": PRONY}}
     curves = clean_curves(spec, n_points=25)
     res = f.fit_cord(curves, spec, **{**FIT, "response": f.single_element_response,
