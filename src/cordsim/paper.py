@@ -1,9 +1,10 @@
 """The numbers the reproduced paper states, loaded from ``data/paper/``.
 
-Four tables ship with the repository: Table 1 (``materials.csv``), the Fig. 11 velocity table
+Five tables ship with the repository: Table 1 (``materials.csv``), the Fig. 11 velocity table
 (``velocities.csv``), every quantitative result with the sentence it is quoted from
-(``reported.csv``) and what the paper leaves out with the reason for the value chosen
-(``assumptions.csv``). This module reads them, checks their columns and units, and converts values
+(``reported.csv``), what the paper leaves out with the reason for the value chosen
+(``assumptions.csv``) and how close the project must come to each reported number
+(``tolerances.csv``). This module reads them, checks their columns and units, and converts values
 to SI once, so every comparison in the project uses the same paper numbers.
 
 >>> table1("cord")["mu"]
@@ -23,6 +24,7 @@ COLUMNS: dict[str, tuple[str, ...]] = {
     "velocities": ("pellet", "min_m_s", "average_m_s", "max_m_s"),
     "reported": ("quantity", "case", "value", "unit", "sentence"),
     "assumptions": ("quantity", "value", "unit", "reason", "source"),
+    "tolerances": ("quantity", "case", "tolerance", "unit", "comparison", "reason"),
 }
 
 #: unit as written in the tables -> factor to SI ("%" becomes a fraction; "1" and "count" are pure)

@@ -2,8 +2,10 @@
 
 Each stage writes its own rows (``results/tables/reproduction/<stage>.csv``) with :func:`row`;
 the report stage concatenates them with :func:`combine` into ``results/tables/reproduction.csv``
-and :func:`complete` adds a row, saying why it is empty, for every reported number no stage wrote.
-``rel_diff`` is always computed here, never typed in.
+and :func:`complete` adds a row, saying why it is empty, for every reported number no stage wrote;
+:func:`judge` adds each row's ``tolerance`` (in the row's unit, from ``data/paper/tolerances.csv``)
+and whether the project's value is ``within`` it. ``rel_diff`` and ``within`` are always computed
+here, never typed in.
 """
 
 from __future__ import annotations
@@ -15,6 +17,10 @@ from pathlib import Path
 import pandas as pd
 
 COLUMNS = ["quantity", "case", "paper", "project", "unit", "rel_diff", "note"]
+#: the combined table's columns: :data:`COLUMNS` and the verdict :func:`judge` adds
+JUDGED_COLUMNS = [*COLUMNS[:6], "tolerance", "within", "note"]
+#: how a tolerance reads (``comparison`` column of data/paper/tolerances.csv)
+COMPARISONS = ("abs", "rel", "at_most")
 
 
 def row(quantity: str, case: str, paper: float, project: float, unit: str, note: str = "") -> dict:
@@ -67,3 +73,42 @@ def complete(df: pd.DataFrame, reported: pd.DataFrame) -> pd.DataFrame:
                else "not computed by any stage in this configuration")
         rows.append(row(r.quantity, r.case, float(r.value), math.nan, r.unit, why))
     return pd.concat([df, table(rows)], ignore_index=True) if rows else df
+
+
+def judge(df: pd.DataFrame, tolerances: pd.DataFrame) -> pd.DataFrame:
+    """``df`` with :data:`JUDGED_COLUMNS`: each row's ``tolerance`` in its own unit and ``within``
+    (``true`` / ``false``; empty without a project value or a tolerance).
+
+    ``tolerances`` (``cordsim.paper.load_table("tolerances")``) holds one rule per quantity and
+    case (``*``: every case; an exact case wins) with a ``comparison``: ``abs`` -- within when
+    |project - paper| <= tolerance; ``rel`` -- the tolerance is a fraction of |paper|; ``at_most``
+    -- the paper states a bound, within when project <= paper + tolerance. A rule's unit must be
+    the row's (``1`` for ``rel``)."""
+    rules: dict[tuple[str, str], tuple] = {}
+    for r in tolerances.itertuples():
+        if r.comparison not in COMPARISONS:
+            raise ValueError(f"tolerances: {r.quantity}, {r.case}: comparison = "
+                             f"{r.comparison!r}; allowed: {', '.join(COMPARISONS)}")
+        rules[(r.quantity, r.case)] = (float(r.tolerance), r.unit, r.comparison)
+    tol_col, within_col = [], []
+    for r in df.itertuples():
+        rule = rules.get((r.quantity, r.case)) or rules.get((r.quantity, "*"))
+        tol = math.nan
+        if rule is not None:
+            value, unit, comparison = rule
+            if comparison == "rel":
+                tol = value * abs(r.paper)
+            elif unit != r.unit:
+                raise ValueError(f"tolerances: {r.quantity}: unit {unit!r} differs from the "
+                                 f"table's {r.unit!r}")
+            else:
+                tol = value
+        tol_col.append(tol)
+        if math.isnan(tol) or not math.isfinite(r.project):
+            within_col.append("")
+        elif rule[2] == "at_most":
+            within_col.append(str(bool(r.project <= r.paper + tol)).lower())
+        else:
+            within_col.append(str(bool(abs(r.project - r.paper) <= tol)).lower())
+    out = df.assign(tolerance=tol_col, within=within_col)
+    return out[JUDGED_COLUMNS]

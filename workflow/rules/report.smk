@@ -6,6 +6,7 @@ rule reproduction_table:
     input:
         parts=REPRODUCTION_PARTS,
         paper="data/paper/reported.csv",
+        tolerances="data/paper/tolerances.csv",
     output:
         "results/tables/reproduction.csv",
     log:

@@ -1,11 +1,12 @@
 """Concatenate the stages' reproduction rows into results/tables/reproduction.csv, with a row
-for every reported number no stage wrote (saying why)."""
+for every reported number no stage wrote (saying why), each row judged against its tolerance."""
 
 from cordsim.io import script_logging, write_csv
 from cordsim.paper import load_table
-from cordsim.reproduction import combine, complete
+from cordsim.reproduction import combine, complete, judge
 
 log = script_logging(snakemake.log[0])
-df = complete(combine(snakemake.input.parts), load_table("reported"))
+df = judge(complete(combine(snakemake.input.parts), load_table("reported")),
+           load_table("tolerances"))
 write_csv(df, snakemake.output[0])
 log.info("%d rows from %d stage tables", len(df), len(snakemake.input.parts))
