@@ -129,13 +129,37 @@ def test_plan_names_every_pellet_and_reading():
                            {"name": "III", "face_area_mm2": 78.5}]}
     mats = {"cord": {**CORD, "viscoelastic": {"reading": "overstress", "prony": []}},
             "pia": PIA, "pia_linear": {}}
-    runs = impact.plan(section, mats)
+    runs = impact.plan({**section, "velocity_m_s": 4.5}, mats, VELOCITIES)
     assert sorted(runs) == ["III_normalized", "III_overstress", "I_normalized", "I_overstress"]
     run = runs["III_normalized"]
     assert run["section"]["pellets"] == [{"name": "III", "face_area_mm2": 78.5}]
     assert run["materials"]["cord"]["viscoelastic"]["reading"] == "normalized"
     assert set(run["materials"]) == {"cord", "pia"}  # pia_linear changes do not rerun impacts
     assert mats["cord"]["viscoelastic"]["reading"] == "overstress"  # the config is not mutated
+
+
+VELOCITIES = pd.DataFrame({"pellet": ["I", "II", "III"], "min_m_s": [2.6, 2.2, 2.8],
+                           "average_m_s": [3.2, 2.9, 3.5], "max_m_s": [5.0, 4.6, 5.1]})
+
+
+def test_plan_gives_each_pellet_its_trials_average_or_the_reported_speed():
+    section = {"mesh": "m", "readings": ["overstress"], "velocity_m_s": 4.5,
+               "pellets": [{"name": "I", "face_area_mm2": 314.0},
+                           {"name": "III", "face_area_mm2": 78.5}]}
+    mats = {"cord": {**CORD, "viscoelastic": {"reading": "overstress", "prony": []}},
+            "pia": PIA}
+
+    def speeds(source):
+        runs = impact.plan({**section, "velocity_source": source}, mats, VELOCITIES)
+        assert all("velocity_source" not in r["section"] for r in runs.values())
+        return {r["pellet"]: r["section"]["velocity_m_s"] for r in runs.values()}
+    assert speeds("trial_average") == {"I": 3.2, "III": 3.5}
+    assert speeds("reported") == {"I": 4.5, "III": 4.5}
+    with pytest.raises(ValueError, match="velocity_source = 'nominal'"):
+        speeds("nominal")
+    with pytest.raises(ValueError, match=r"no row for pellets \['III'\]"):
+        impact.pellet_velocities({**section, "velocity_source": "trial_average"},
+                                 VELOCITIES[VELOCITIES.pellet != "III"])
 
 
 def test_runs_share_a_relaxation_when_they_differ_only_after_it():
@@ -147,7 +171,7 @@ def test_runs_share_a_relaxation_when_they_differ_only_after_it():
     mats = {"cord": {**CORD, "viscoelastic": {"reading": "overstress", "prony": []}},
             "pia": PIA}
     runs = {name: {**spec, "mesh": "impact_h0.8_t0.13_quarter"}
-            for name, spec in impact.plan(section, mats).items()}
+            for name, spec in impact.plan(section, mats, VELOCITIES).items()}
     base = runs["I_overstress"]
     faster = {**base, "section": {**base["section"], "velocity_m_s": 5.0,
                                   "end_at": "max_deformation"}}

@@ -8,11 +8,12 @@
 import os
 
 from cordsim.experimental import find_files
+from cordsim.paper import load_table
 from cordsim.scenarios.impact import plan, relax_group, relax_groups
 from cordsim.studies import impact_run_resources
 
 IMP = config["impact"]
-IMP_PLAN = plan(IMP, config["materials"])
+IMP_PLAN = plan(IMP, config["materials"], load_table("velocities"))
 IMP_DEFAULT_READING = config["materials"]["cord"]["viscoelastic"]["reading"]
 IMP_DEFAULT_RUNS = sorted(r for r, p in IMP_PLAN.items() if p["reading"] == IMP_DEFAULT_READING)
 # digitised Persson (2009) trials a user placed in data/experimental/impact/ (none ship)

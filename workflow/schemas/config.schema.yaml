@@ -229,8 +229,8 @@ properties:
   impact:
     type: object
     additionalProperties: false
-    required: [mesh, readings, pellets, pellet_mass_g, velocity_m_s, fillet_mm, pellet_length_mm,
-               prestretch, friction, support_friction, penalty_scale, gap_mm, gravity_m_s2,
+    required: [mesh, readings, pellets, pellet_mass_g, velocity_m_s, velocity_source, fillet_mm,
+               pellet_length_mm, prestretch, friction, support_friction, penalty_scale, gap_mm, gravity_m_s2,
                end_time_ms, output_interval_us, field_interval_us, sample_rate_Hz,
                relax_tolerance, relax_max_cycles, energy_tolerance, formulation,
                rate_threshold_per_s, strain_rate_interval_us, max_dt_us]
@@ -253,6 +253,7 @@ properties:
             face_area_mm2: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 10000}
       pellet_mass_g: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1000}
       velocity_m_s: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 100}
+      velocity_source: {enum: [trial_average, reported]}
       fillet_mm: {type: number, minimum: 0, maximum: 50}
       pellet_length_mm: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1000}
       prestretch: {type: number, minimum: 0, exclusiveMaximum: 0.5}

@@ -39,6 +39,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from cordsim.analysis import split_phases
@@ -171,8 +172,15 @@ class ImpactSettings:
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
-_WORKFLOW_KEYS = {"mesh", "pellets", "readings", "pellet_mass_g", "velocity_m_s", "fillet_mm",
-                  "pellet_length_mm"}
+_WORKFLOW_KEYS = {"mesh", "pellets", "readings", "pellet_mass_g", "velocity_m_s",
+                  "velocity_source", "fillet_mm", "pellet_length_mm"}
+
+#: how each pellet's impact speed is chosen (``impact.velocity_source``):
+#: ``trial_average`` -- the average initial slope of that pellet's trials, the paper's Fig. 11
+#: table (data/paper/velocities.csv), the speed its validation runs match in the loading phase
+#: (docs/reproduction.md); ``reported`` -- every pellet at ``velocity_m_s`` (the experiments'
+#: nominal 4.5 m/s)
+VELOCITY_SOURCES = ("trial_average", "reported")
 
 
 def settings_from_config(section: Mapping[str, Any]) -> ImpactSettings:
@@ -192,6 +200,22 @@ def pellet_from_config(section: Mapping[str, Any], name: str) -> Pellet:
     return Pellet(name=name, face_area=found[0]["face_area_mm2"] * 1e-6,
                   mass=section["pellet_mass_g"] * 1e-3, velocity=section["velocity_m_s"],
                   fillet=section["fillet_mm"] * 1e-3, length=section["pellet_length_mm"] * 1e-3)
+
+
+def pellet_velocities(section: Mapping[str, Any], velocities: pd.DataFrame) -> dict[str, float]:
+    """Pellet name -> impact speed (m/s) for the ``impact:`` section's pellets, by its
+    ``velocity_source`` (:data:`VELOCITY_SOURCES`; ``reported`` when absent); ``velocities``: the
+    paper's Fig. 11 table (``cordsim.paper.load_table("velocities")``)."""
+    source = section.get("velocity_source", "reported")
+    _check("velocity_source", source, source in VELOCITY_SOURCES, ", ".join(VELOCITY_SOURCES))
+    names = [p["name"] for p in section["pellets"]]
+    if source == "reported":
+        return {name: float(section["velocity_m_s"]) for name in names}
+    average = dict(zip(velocities["pellet"], velocities["average_m_s"]))
+    missing = sorted(set(names) - set(average))
+    _check("velocity_source", source, not missing,
+           f"reported (data/paper/velocities.csv has no row for pellets {missing})")
+    return {name: float(average[name]) for name in names}
 
 
 def _axis_end_node(mesh) -> int:
@@ -684,12 +708,15 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
 
 # --- the workflow's runs and tables ---------------------------------------------------------
 
-def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]]
-         ) -> dict[str, dict[str, Any]]:
+def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
+         velocities: pd.DataFrame) -> dict[str, dict[str, Any]]:
     """Run name ``<pellet>_<reading>`` (e.g. ``I_overstress``) -> what its rule passes as params:
-    ``pellet``, ``reading``, ``section`` (the ``impact:`` section with this pellet only) and
-    ``materials`` (cord and pia specs, the cord in this QLV reading)."""
-    common = {k: v for k, v in section.items() if k not in ("pellets", "readings")}
+    ``pellet``, ``reading``, ``section`` (the ``impact:`` section with this pellet only, its
+    ``velocity_m_s`` this pellet's speed by :func:`pellet_velocities`) and ``materials`` (cord
+    and pia specs, the cord in this QLV reading)."""
+    speed = pellet_velocities(section, velocities)
+    common = {k: v for k, v in section.items()
+              if k not in ("pellets", "readings", "velocity_source")}
     runs = {}
     for entry in section["pellets"]:
         for reading in section["readings"]:
@@ -697,7 +724,8 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]]
             cord["viscoelastic"] = {**cord["viscoelastic"], "reading": reading}
             runs[f"{entry['name']}_{reading}"] = {
                 "pellet": entry["name"], "reading": reading,
-                "section": {**common, "pellets": [dict(entry)]},
+                "section": {**common, "velocity_m_s": speed[entry["name"]],
+                            "pellets": [dict(entry)]},
                 "materials": {"cord": cord, "pia": dict(materials["pia"])}}
     return runs
 
