@@ -1,10 +1,11 @@
-"""The command line as a user meets it: the shipped example scenario runs, every --help says
-what the command does with an example, user errors are one line naming the file, key or value
-(exit status 2, no traceback), --config takes several files, and a failed rerun of a scenario
-leaves no result behind."""
+"""The command line as a user meets it: the shipped examples run (the scenario) and validate
+(the virtual experiment folder), every --help says what the command does with an example, user
+errors are one line naming the file, key or value (exit status 2, no traceback), --config takes
+several files, and a failed rerun of a scenario leaves no result behind."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -12,10 +13,12 @@ import pytest
 import yaml
 
 from cordsim.cli import COMMANDS, main
+from cordsim.gap.trials import read_experiment
 from cordsim.io import read_netcdf
 from cordsim.solver.boxmesh import box_mesh
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "box_compression.yaml"
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLE = EXAMPLES / "box_compression.yaml"
 
 
 def scenario(tmp_path: Path, **changes) -> tuple[Path, Path]:
@@ -53,6 +56,17 @@ def test_example_scenario_runs_and_writes_a_dataset(tmp_path, capsys):
     top = np.isclose(box_mesh((4e-3, 4e-3, 8e-3), (4, 4, 8)).nodes[:, 2], 8e-3)
     assert ds.displacement.values[-1][top, 2] == pytest.approx(-0.1 * float(ds.field_time[-1]))
     assert yaml.safe_load(ds.attrs["scenario"])["output"] == str(out)
+
+
+def test_example_experiment_folder_is_valid_and_labelled_virtual():
+    """examples/diagnose/experiment passes the data/experimental schema, every trial virtual,
+    and its truth (which the diagnosis never reads) says so too."""
+    trials = read_experiment(EXAMPLES / "diagnose" / "experiment")
+    assert {t.case.key for t in trials} == {"impact_I", "impact_II"}
+    assert all(t.source == "virtual" for t in trials)
+    truth = json.loads((EXAMPLES / "diagnose" / "truth" / "truth.json").read_text())
+    assert truth["source"] == "virtual"
+    assert "VIRTUAL" in (EXAMPLES / "diagnose" / "README.md").read_text()
 
 
 @pytest.mark.parametrize("command", [[], *([name] for name in COMMANDS)])
