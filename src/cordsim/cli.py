@@ -81,11 +81,11 @@ def _mesh(spec: Any):
         from cordsim.mesh import load
         return load(spec["path"])
     from cordsim.solver.boxmesh import box_mesh
-    box = _numbers(_keys(spec["box"], "mesh.box", {"size_mm", "divisions"},
-                         {"size_mm", "divisions"}), "mesh.box")
-    for key in ("size", "divisions"):
-        if not isinstance(box[key], list) or len(box[key]) != 3:
-            raise ValueError(f"mesh.box.{key}: {box[key]!r}; allowed: a list of 3 numbers")
+    box = _keys(spec["box"], "mesh.box", {"size_mm", "divisions"}, {"size_mm", "divisions"})
+    for key, value in box.items():
+        if not isinstance(value, list) or len(value) != 3:
+            raise ValueError(f"mesh.box.{key} = {value!r}; allowed: a list of 3 numbers")
+    box = _numbers(box, "mesh.box")
     return box_mesh(tuple(box["size"]), tuple(box["divisions"]))
 
 
