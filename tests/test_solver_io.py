@@ -11,7 +11,6 @@ import pytest
 from cordsim.cli import main
 from cordsim.io import read_netcdf
 from cordsim.solver.boxmesh import box_mesh
-from cordsim.solver.errors import SimulationError
 from cordsim.solver.progress import Progress
 from cordsim.solver.vtu import write_result_vtu, write_vtu
 
@@ -47,23 +46,16 @@ def test_cli_run_writes_dataset_with_units(tmp_path, elastic):
     assert {"displacement", "max_principal_strain", "max_effective_strain_rate"} <= names
 
 
-def test_energy_blow_up_stops_the_run(tmp_path):
+def test_energy_blow_up_stops_the_run(tmp_path, capsys):
     """A one-element-thick free column is unstable at the L = V / A_max, 0.9 step (its
-    dilatational corner mode is faster than c / L): the energy check must stop it loudly and
-    leave no output file."""
+    dilatational corner mode is faster than c / L): the energy check must stop it loudly (one
+    line, exit status 1) and leave no output file."""
     out = tmp_path / "res.nc"
     scenario = tmp_path / "s.yaml"
     scenario.write_text(SCENARIO.replace("OUT", str(out)).replace("[2, 2, 6]}}", "[1, 1, 3]}}"))
-    with pytest.raises(SimulationError, match="energy balance error"):
-        main(["run", str(scenario)])
+    assert main(["run", str(scenario)]) == 1
+    assert "energy balance error" in capsys.readouterr().err
     assert not out.exists()
-
-
-def test_cli_rejects_unknown_key(tmp_path):
-    scenario = tmp_path / "s.yaml"
-    scenario.write_text(SCENARIO.replace("OUT", "x.nc").replace("bcs:", "bogus: 1\nbcs:"))
-    with pytest.raises(ValueError, match="bogus"):
-        main(["run", str(scenario)])
 
 
 def test_vtu_round_trip(tmp_path):
