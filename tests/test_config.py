@@ -127,3 +127,39 @@ def test_schema_choices_mirror_the_material_declarations():
     for choice in CHOICES["viscoelastic"]:
         assert tuple(schema["$defs"]["viscoelastic"]["properties"][choice.key]["enum"]) == \
             choice.options
+
+
+@pytest.mark.parametrize(
+    "path, value, expected",
+    [
+        (("materials", "cord", "mu_Pa"), float("nan"),
+         "materials.cord.mu_Pa = nan: must be a finite number > 0"),
+        (("materials", "cord", "alpha"), float("inf"),
+         "materials.cord.alpha = inf: must be a finite number > 0 and <= 50"),
+        (("materials", "pia_linear", "nu"), float("-inf"),  # the linear law's range, not Ogden's
+         "materials.pia_linear.nu = -inf: must be a finite number > -1 and < 0.5"),
+        (("impact", "velocity_m_s"), float("nan"),
+         "impact.velocity_m_s = nan: must be a finite number > 0 and < 100"),
+        (("impact", "pellet_mass_g"), float("inf"),
+         "impact.pellet_mass_g = inf: must be a finite number > 0 and < 1000"),
+        (("impact", "friction"), float("nan"),
+         "impact.friction = nan: must be a finite number >= 0 and <= 1"),
+        (("impact", "rate_threshold_per_s"), float("inf"),  # no upper bound in the schema
+         "impact.rate_threshold_per_s = inf: must be a finite number > 0"),
+        (("indentation", "rates", 0, "target_dt_us"), float("nan"),  # oneOf null | number
+         "indentation.rates[0].target_dt_us = nan: must be a finite number > 0 and <= 1000"),
+        (("gap", "nuisance", "friction", 0), float("nan"),
+         "gap.nuisance.friction[0] = nan: must be a finite number"),
+    ],
+)
+def test_non_finite_number_is_rejected_once_with_its_range(config, path, value, expected):
+    """YAML's .nan / .inf pass JSON Schema's comparisons; each is named once, with its range."""
+    bad = copy.deepcopy(config)
+    node = bad
+    for part in path[:-1]:
+        node = node[part]
+    node[path[-1]] = value
+    with pytest.raises(ConfigError) as err:
+        validate_config(bad, SCHEMA)
+    lines = str(err.value).splitlines()[1:]
+    assert [line.strip() for line in lines] == [expected]

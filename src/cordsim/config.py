@@ -3,11 +3,15 @@
 The workflow validates ``config/*.yaml`` against ``workflow/schemas/config.schema.yaml`` before any
 job starts. jsonschema's own messages name neither the full key path nor the allowed range in a
 form a user can act on, so this module reformats them: ``materials.cord.mu_Pa = -3.0: must be > 0``.
+YAML's ``.nan`` and ``.inf`` are numbers to JSON Schema, and NaN fails no comparison, so every
+value of the configuration is also checked to be finite here, once, rather than in each schema
+entry.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -31,15 +35,67 @@ def validate_config(config: Mapping[str, Any], schema: Mapping[str, Any] | str |
         schema = load_schema(schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
-    if errors:
-        lines = [describe(err) for err in errors]
+    # a non-finite value is reported once, as such, not also against a bound it overflows
+    lines = [describe(err) for err in errors if not _non_finite(err.instance)]
+    for path, value in non_finite_values(config):
+        allowed = range_text(subschema(schema, config, path))
+        lines.append(f"{dotted(path)} = {value!r}: must be a finite number"
+                     + (f" {allowed}" if allowed else ""))
+    if lines:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+
+
+def _non_finite(value: Any) -> bool:
+    return isinstance(value, float) and not math.isfinite(value)
+
+
+def non_finite_values(node: Any, path: tuple = ()) -> Iterator[tuple[tuple, float]]:
+    """(key path, value) of every NaN or infinite number in nested mappings and lists."""
+    if _non_finite(node):
+        yield path, node
+    elif isinstance(node, Mapping):
+        for k, v in node.items():
+            yield from non_finite_values(v, (*path, k))
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            yield from non_finite_values(v, (*path, i))
+
+
+def subschema(schema: Mapping[str, Any], config: Any, path: tuple) -> Mapping[str, Any]:
+    """The schema entry of the value at ``path`` in ``config`` (``{}`` where none declares it):
+    through ``$ref``, the ``if/then/else`` branch the value at each level takes, and at the leaf
+    the numeric branch of a ``oneOf``."""
+    node, value = _deref(schema, schema), config
+    for part in path:
+        if "if" in node:
+            taken = "then" if jsonschema.Draft202012Validator(node["if"]).is_valid(value) else "else"
+            branch = _deref(schema, node.get(taken))
+            node = {**node, "properties": {**node.get("properties", {}),
+                                           **branch.get("properties", {})}}
+        child = (node.get("items") if isinstance(part, int)
+                 else node.get("properties", {}).get(part, node.get("additionalProperties")))
+        node, value = _deref(schema, child), value[part]
+    numeric = [b for b in (_deref(schema, b) for b in node.get("oneOf", ()))
+               if b.get("type") == "number"]
+    return numeric[0] if numeric else node
+
+
+def _deref(schema: Mapping[str, Any], node: Any) -> Mapping[str, Any]:
+    """``node`` with its ``$ref`` (``#/$defs/<name>``) followed; ``{}`` for a boolean schema."""
+    while isinstance(node, Mapping) and "$ref" in node:
+        node = schema["$defs"][node["$ref"].rsplit("/", 1)[1]]
+    return node if isinstance(node, Mapping) else {}
 
 
 def key_path(err: jsonschema.ValidationError) -> str:
     """Dotted key path of a validation error, list indices in brackets."""
+    return dotted(err.absolute_path)
+
+
+def dotted(path: Any) -> str:
+    """``("impact", "pellets", 1, "name")`` as ``impact.pellets[1].name``."""
     out = ""
-    for part in err.absolute_path:
+    for part in path:
         out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out or "<top level>"
 
