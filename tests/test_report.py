@@ -1,11 +1,15 @@
-"""The HTML report, rendered from a small fake results tree: stage cost sums (computed by hand
-from the benchmark TSVs written here), the virtual flag exactly where a table's ``source`` says
-virtual, embedded figures, missing inputs named, and bad input named."""
+"""The HTML report, rendered from a small fake results tree: the banner first (SMOKE only for the
+smoke configuration), the verdict before the contents and the figures, figures in the paper's
+order with their captions, stage cost sums (computed by hand from the benchmark TSVs written
+here), the virtual flag exactly where a table's ``source`` or ``note`` says virtual, embedded
+figures, missing inputs named, and bad input named."""
 
 from __future__ import annotations
 
 import base64
+from html import escape
 import re
+from pathlib import Path
 
 import matplotlib
 
@@ -16,8 +20,10 @@ import pytest  # noqa: E402
 
 from cordsim.io import save_figure, write_csv  # noqa: E402
 from cordsim.paper import load_table  # noqa: E402
-from cordsim.report import VIRTUAL_BADGE, read_benchmark, render, stage_costs  # noqa: E402
-from cordsim.reproduction import COLUMNS, complete, row, table  # noqa: E402
+from cordsim.plots.captions import FIGURES  # noqa: E402
+from cordsim.report import (VIRTUAL_BADGE, Banner, git_commit, read_benchmark,  # noqa: E402
+                            render, stage_costs)
+from cordsim.reproduction import COLUMNS, JUDGED_COLUMNS, complete, row, table  # noqa: E402
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -33,10 +39,14 @@ def bench(path, rows):
 def tree(tmp_path, monkeypatch):
     """results/ with the three named tables, one figure and benchmarks of two stages."""
     monkeypatch.chdir(tmp_path)
-    write_csv(pd.DataFrame({"quantity": ["transverse_compression"], "case": ["pellet_I"],
-                            "paper": [63.0], "project": [61.0], "unit": ["%"],
-                            "rel_diff": [-2 / 63], "note": ["close"]}),
-              "results/tables/reproduction.csv")
+    write_csv(pd.DataFrame({
+        "quantity": ["transverse_compression", "table1_mu", "unloading_duration_shortfall"],
+        "case": ["pellet_I", "cord", "mean"], "paper": [63.0, 209.0, 60.0],
+        "project": [61.0, 300.0, None], "unit": ["%", "Pa", "%"],
+        "rel_diff": [-2 / 63, 91 / 209, None], "tolerance": [5.0, 20.9, None],
+        "within": ["true", "false", ""],
+        "note": ["close", "fit to virtual curves generated from Table 1", "no trials"]}
+    )[JUDGED_COLUMNS], "results/tables/reproduction.csv")
     write_csv(pd.DataFrame({"part": ["cord", "pia"], "quantity": ["mu", "mu"],
                             "ours": [210.0, 41000.0], "source": ["virtual", "jin2006.csv"]}),
               "results/tables/table1.csv")
@@ -44,7 +54,8 @@ def tree(tmp_path, monkeypatch):
               "results/meshes/quality.csv")
     fig, ax = plt.subplots(figsize=(1, 1))
     ax.plot([0, 1])
-    save_figure(fig, "results/figures/fig4")
+    for stem in ("fig4", "fig12", "fig3", "extra"):
+        save_figure(fig, f"results/figures/{stem}")
     plt.close(fig)
     bench(tmp_path / "results/benchmarks/meshes/a.tsv", [(1.5, 100.0, 1.0)])
     bench(tmp_path / "results/benchmarks/meshes/deep/b.tsv", [(2.0, 300.0, 2.0), (2.5, 200.0, 3.0)])
@@ -52,9 +63,14 @@ def tree(tmp_path, monkeypatch):
     return tmp_path
 
 
-TABLES = {"Reproduction": "results/tables/reproduction.csv",
-          "Table 1": "results/tables/table1.csv", "Mesh quality": "results/meshes/quality.csv"}
-INPUTS = [*TABLES.values(), "results/figures/fig4.png", "results/figures/fig4.pdf"]
+VERDICT = "results/tables/reproduction.csv"
+TABLES = {"Table 1": "results/tables/table1.csv", "Mesh quality": "results/meshes/quality.csv"}
+FIGURE_STEMS = ("fig4", "fig12", "fig3", "extra")  # given out of the paper's order
+INPUTS = [VERDICT, *TABLES.values(),
+          *(f"results/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf"))]
+STUDY = Banner(("config/config.yaml",), "abc1234", "2026-01-02 03:04 UTC", "host (Linux)")
+SMOKE = Banner(("config/config.yaml", "config/smoke.yaml"), None, "2026-01-02 03:04 UTC",
+               "host (Linux)")
 ASSUMPTIONS = pd.DataFrame({"quantity": ["qlv_reading", "cord_density"],
                             "value": ["overstress", "1040"], "unit": ["", "kg/m^3"],
                             "reason": ["evidence <b>here</b>", "not stated"],
@@ -62,13 +78,18 @@ ASSUMPTIONS = pd.DataFrame({"quantity": ["qlv_reading", "cord_density"],
 
 
 def page(tree, inputs=INPUTS, **overrides) -> str:
-    kwargs = dict(expected=["results/figures/fig4.png", "results/figures/fig7.png",
+    kwargs = dict(banner=STUDY, verdict=VERDICT,
+                  expected=["results/figures/fig4.png", "results/figures/fig7.png", VERDICT,
                             *TABLES.values()],
                   tables=TABLES, assumptions=ASSUMPTIONS,
                   open_questions={"QLV reading": ["qlv_reading"], "Densities": ["cord_density"]},
                   virtual_figures=["fig4"], benchmark_root="results/benchmarks", title="demo")
     kwargs.update(overrides)
     return render(inputs, **kwargs)
+
+
+VERDICT_HEADING = "Verdict: every number the paper reports"
+FIGURES_HEADING = "Figures, in the order of the paper"
 
 
 def section(html: str, heading: str) -> str:
@@ -110,8 +131,9 @@ def test_report_embeds_figures_and_renders_every_table(tree):
     assert 'src="http' not in html and "<link" not in html  # self-contained
     for heading in TABLES:
         assert "<table>" in section(html, heading)
-    assert "<td>transverse_compression</td>" in section(html, "Reproduction")
-    assert "<td>-0.031746</td>" in section(html, "Reproduction")  # -2/63 to 6 digits
+    verdict = section(html, VERDICT_HEADING)
+    assert "<td>transverse_compression</td>" in verdict
+    assert "<td>-3.1746</td>" in verdict  # rel_diff -2/63 shown in percent, to 6 digits
     costs = section(html, "Cost of each stage")
     assert "<td>meshes</td><td>2</td><td>3.75</td>" in costs
     assert "<td>total</td><td>3</td><td>13.75</td>" in costs
@@ -127,12 +149,81 @@ def test_virtual_flag_exactly_where_the_source_says_virtual(tree):
     assert table1.count('<tr class="virtual">') == 1
     assert re.search(r'<tr class="virtual"><td>cord</td>', table1)
     assert VIRTUAL_BADGE not in section(html, "Mesh quality")
-    assert VIRTUAL_BADGE not in section(html, "Reproduction")
-    figures = section(html, "Figures")
-    assert VIRTUAL_BADGE in figures
-    assert VIRTUAL_BADGE not in section(page(tree, virtual_figures=[]), "Figures")
+    # the reproduction table's material rows say virtual in their note, not in a source column
+    verdict = section(html, VERDICT_HEADING)
+    assert verdict.count('<tr class="virtual">') == 1
+    assert re.search(r'<tr class="virtual"><td>table1_mu</td>', verdict)
+    assert "1 rows built on virtual data (yellow" in verdict
+    figures = section(html, FIGURES_HEADING)
+    assert figures.count(VIRTUAL_BADGE) == 1
+    assert VIRTUAL_BADGE not in section(page(tree, virtual_figures=[]), FIGURES_HEADING)
     # a virtual figure that was not built is not claimed present
     assert "virtual (generated) data: fig4." in page(tree, virtual_figures=["fig4", "fig7"])
+
+
+def test_banner_first_then_verdict_then_contents(tree):
+    html = page(tree)
+    body = html.split("<body>\n", 1)[1]
+    assert body.startswith('<header class="banner" id="banner">')
+    banner = body.split("</header>", 1)[0]
+    assert "config (config/config.yaml)" in banner and "abc1234" in banner
+    assert "2026-01-02 03:04 UTC" in banner and "host (Linux)" in banner
+    assert "SMOKE" not in html
+    order = [html.index(s) for s in ("</header>", f"<h2>{VERDICT_HEADING}</h2>",
+                                     '<nav id="contents">', f"<h2>{FIGURES_HEADING}</h2>",
+                                     "<h2>Table 1</h2>", "<h2>Cost of each stage</h2>")]
+    assert order == sorted(order)
+    contents = html.split('<nav id="contents">', 1)[1].split("</nav>", 1)[0]
+    for heading, anchor in ((VERDICT_HEADING, "verdict-every-number-the-paper-reports"),
+                            ("Table 1", "table-1"), ("Inputs given", "inputs-given")):
+        assert f'<a href="#{anchor}">{heading}</a>' in contents
+        assert f'<section id="{anchor}"><h2>{heading}</h2>' in html
+
+
+def test_smoke_configuration_says_so_in_large_type_and_on_every_figure(tree):
+    html = page(tree, banner=SMOKE)
+    banner = html.split("<body>\n", 1)[1].split("</header>", 1)[0]
+    assert 'class="banner smoke"' in banner and '<p class="smoke-flag">SMOKE</p>' in banner
+    assert "config + smoke (config/config.yaml, config/smoke.yaml)" in banner
+    assert "unknown (not a git checkout)" in banner
+    assert "<title>SMOKE: demo</title>" in html
+    assert section(html, FIGURES_HEADING).count("SMOKE configuration") == len(FIGURE_STEMS)
+    assert SMOKE.smoke and not STUDY.smoke
+
+
+def test_verdict_counts_and_colours_each_judged_row(tree):
+    verdict = section(page(tree), VERDICT_HEADING)
+    assert "<b>1 of 2</b> judged numbers are within their tolerance, 1 outside; 1 not judged" \
+        in verdict
+    head = re.search(r"<table><tr>(.*?)</tr>", verdict).group(1)
+    assert re.findall(r"<th>(.*?)</th>", head) == [
+        "quantity", "case", "paper", "ours", "unit", "rel_diff_%", "tolerance", "within", "note"]
+    assert '<td class="within-true">true</td>' in verdict
+    assert '<td class="within-false">false</td>' in verdict
+
+
+def test_figures_in_the_paper_order_with_both_captions(tree):
+    figures = section(page(tree), FIGURES_HEADING)
+    ids = re.findall(r'<figure id="([^"]+)">', figures)
+    # fig7 is expected but absent: named in its place; the project's own figures come last
+    assert ids == ["fig3", "fig4", "fig7", "fig12", "extra"]
+    fig4 = figures.split('<figure id="fig4">', 1)[1].split("</figure>", 1)[0]
+    assert "<h3>Fig. 4</h3>" in fig4
+    assert f"<b>Shows:</b> {escape(FIGURES['fig4'].ours)}" in fig4
+    assert "<b>The paper:</b> Optimized response of the hyper-viscoelastic Ogden" in fig4
+    assert "missing: not produced" in figures.split('<figure id="fig7">', 1)[1]
+    assert "no caption recorded" in figures.split('<figure id="extra">', 1)[1]
+
+
+def test_every_paper_figure_has_a_caption_in_order():
+    assert list(FIGURES)[:13] == [f"fig{i}" for i in range(1, 14)]
+    assert all(FIGURES[f"fig{i}"].title == f"Fig. {i}" for i in range(1, 14))
+    assert all(c.ours and c.paper for c in FIGURES.values())
+
+
+def test_git_commit_tolerates_no_repository(tmp_path):
+    assert git_commit(tmp_path) is None
+    assert git_commit(Path(__file__).parent)  # this checkout
 
 
 def test_missing_inputs_are_named_and_every_input_listed(tree):

@@ -3,6 +3,8 @@
 # after every other stage: its report takes every final figure and table the stages list in
 # STAGE_TARGETS (common.smk), read when the DAG is built.
 
+import os
+
 from cordsim.experimental import find_files
 
 FIGS = config["figures"]
@@ -23,8 +25,9 @@ BENCHMARK_STAGES = globals().get("STUDY_BENCHMARK_STAGES", {})
 # What a complete study gives the report: every figure of the paper and the tables it is read
 # with. The report names each one that is absent.
 EXPECTED_FIGURES = [f"fig{i}" for i in range(1, 14)]
+# the reproduction table, which the report shows first as its verdict
+VERDICT_TABLE = "results/tables/reproduction.csv"
 EXPECTED_TABLES = {
-    "Reproduction: every number the paper reports": "results/tables/reproduction.csv",
     "Table 1: material parameters, fitted vs paper": "results/tables/table1.csv",
     "Mesh quality": "results/meshes/quality.csv",
     "QLV reading: both readings vs the paper's impact numbers": "results/tables/qlv_reading.csv",
@@ -59,6 +62,12 @@ VIRTUAL_FIGURES = sorted((f for f, kind in FIGURE_DATA_KIND.items() if not find_
 if config["gap"]["enabled"]:  # the blind suite runs on virtual experiments only
     EXPECTED_FIGURES.append("gap_blind")
     VIRTUAL_FIGURES.append("gap_blind")
+
+# The config files this run merged, the base (Snakefile's configfile:) first, then each
+# --configfile overlay in order: the report's banner names the configuration from them.
+_OVERLAYS = [os.path.relpath(f) for f in workflow.overwrite_configfiles]
+CONFIG_FILES = [os.path.relpath(f) for f in workflow.configfiles
+                if os.path.relpath(f) not in _OVERLAYS] + _OVERLAYS
 
 STAGE_TARGETS.extend([
     *multiext("results/figures/fig1", ".png", ".pdf"),
@@ -121,9 +130,11 @@ rule report:
         REPORT,
     params:
         title=FIGS["report"]["title"],
+        config_files=CONFIG_FILES,
+        verdict=VERDICT_TABLE,
         open_questions=FIGS["report"]["open_questions"],
         expected=[f"results/figures/{f}.png" for f in EXPECTED_FIGURES]
-        + list(EXPECTED_TABLES.values()),
+        + [VERDICT_TABLE, *EXPECTED_TABLES.values()],
         tables=EXPECTED_TABLES,
         virtual_figures=VIRTUAL_FIGURES,
         benchmark_root="results/benchmarks",
