@@ -2,6 +2,15 @@
 
 Every result file is written to a temporary sibling and renamed into place, so an interrupted or
 failed job never leaves a file that looks complete (Snakemake would otherwise treat it as done).
+
+netCDF results follow the CF conventions (:data:`CONVENTIONS`): a ``Conventions`` and a
+``source`` global attribute (:data:`SOURCES`), ``long_name`` on every variable and ``units`` on
+every numeric one (a string label such as a part name has no unit). Numeric attributes stay
+numbers. netCDF and CF have no boolean type, and CF writes flags as integers, so a boolean
+attribute is stored as an ``int8`` 0 / 1 and named in the ``boolean_attributes`` global
+attribute; :func:`read_netcdf` turns those back into ``bool``, so ``if ds.attrs[...]`` reads as
+it was written (the JSON strings ``'true'`` / ``'false'`` stored before were both truthy).
+Mappings, sequences and ``None`` are stored as JSON strings, as before.
 """
 
 from __future__ import annotations
@@ -16,6 +25,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import xarray as xr
 
@@ -45,18 +55,45 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         tmp_path.unlink(missing_ok=True)
 
 
-def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
-    """Write ``ds`` as netCDF-4 (h5netcdf engine) atomically; nested attrs are stored as JSON."""
+CONVENTIONS = "CF-1.10"
+#: what a dataset's ``source`` attribute may say: a cordsim simulation; one built on virtual
+#: (generated, not measured) data; a simulation of the smoke configuration (coarse and short,
+#: not a study result, whatever its data)
+SOURCES = ("simulated", "virtual", "smoke")
+#: the global attribute naming the attributes stored as int8 0 / 1 booleans
+BOOLEANS = "boolean_attributes"
+
+log = logging.getLogger(__name__)
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, source: str = "simulated") -> None:
+    """Write ``ds`` as CF netCDF-4 (h5netcdf engine) atomically, its ``source`` one of
+    :data:`SOURCES` (the module doc says how attributes are stored)."""
+    if source not in SOURCES:
+        raise ValueError(f"write_netcdf: source = {source!r}; allowed: {', '.join(SOURCES)}")
     ds = ds.copy()
-    ds.attrs = {k: _attr_value(v) for k, v in ds.attrs.items()}
+    booleans = sorted(k for k, v in ds.attrs.items() if isinstance(v, (bool, np.bool_)))
+    ds.attrs = {**{k: _attr_value(v) for k, v in ds.attrs.items()},
+                "Conventions": CONVENTIONS, "source": source, BOOLEANS: " ".join(booleans)}
+    no_units = []
+    for name, var in ds.variables.items():
+        var.attrs.setdefault("long_name", str(name).replace("_", " "))
+        if var.dtype.kind in "iufc" and "units" not in var.attrs:
+            no_units.append(name)
+    if no_units:  # a producer's omission: named, not invented
+        log.warning("%s: variables without units: %s", path, ", ".join(map(str, no_units)))
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
 
 
 def read_netcdf(path: str | os.PathLike) -> xr.Dataset:
-    """Load a dataset written by :func:`write_netcdf` fully into memory (the file is closed)."""
+    """Load a dataset written by :func:`write_netcdf` fully into memory (the file is closed),
+    its boolean attributes as ``bool``."""
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load()
+        ds = ds.load()
+    for name in str(ds.attrs.get(BOOLEANS, "")).split():
+        ds.attrs[name] = bool(ds.attrs[name])
+    return ds
 
 
 def write_csv(df: pd.DataFrame, path: str | os.PathLike) -> None:
@@ -101,7 +138,9 @@ def script_logging(log_path: str | os.PathLike | None) -> logging.Logger:
 
 
 def _attr_value(value: Any) -> Any:
-    if isinstance(value, (dict, list, tuple)) or value is None or isinstance(value, bool):
+    if isinstance(value, (bool, np.bool_)):
+        return np.int8(value)
+    if isinstance(value, (dict, list, tuple)) or value is None:
         return json.dumps(value, default=_json_default)
     return value
 

@@ -37,4 +37,5 @@ model = fitting.rate_sweep(response, result.spec, sorted({c.strain_rate for c in
 model.attrs.update(part=p.part, forward_model=cfg["forward_model"], fitted=result.params,
                    data_source=sorted({c.source for c in curves}), source_hash=p.source_hash)
 write_json(result.to_dict(), snakemake.output.fit)
-write_netcdf(model, snakemake.output.model)
+write_netcdf(model, snakemake.output.model,
+             source="virtual" if model.attrs["data_source"] == ["virtual"] else "simulated")
