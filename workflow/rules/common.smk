@@ -2,9 +2,12 @@
 
 from cordsim import JIT_SOURCES, source_hash
 from cordsim.config import validate_config
+from cordsim.config_rules import check_consistency
 
-# Fail before any job starts, with one line per offending key (key, value, allowed range).
+# Fail before any job starts, with one line per offending key (key, value, allowed range), then
+# one per broken cross-field rule (sums, orders, references to pellets, cases and meshes).
 validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
+check_consistency(config)
 
 NUMBA_WARMUP = "results/.warmup/numba.done"
 

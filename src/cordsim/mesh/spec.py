@@ -65,6 +65,17 @@ class MeshSpec:
         return SYMMETRIES[self.symmetry]
 
     @property
+    def estimated_elements(self) -> float:
+        """About how many hexahedra the mesh has, before building it: the cord's volume over h^3
+        plus one pia layer (perimeter x length / h^2), times the symmetry share. It is low by
+        about a fifth (the full 0.8 mm impact mesh: 38,400 against 47,872 built, the O-grid's
+        cells being smaller than h): a guard's estimate, not a count."""
+        a, b, h = self.semi_axis_x, self.semi_axis_y, self.element_size
+        perimeter = math.pi * (3 * (a + b) - math.sqrt((3 * a + b) * (a + 3 * b)))  # Ramanujan
+        pia = perimeter * self.length / h**2 if self.pia_thickness > 0 else 0.0
+        return self.volume_fraction * (math.pi * a * b * self.length / h**3 + pia)
+
+    @property
     def z_range(self) -> tuple[float, float]:
         """Axial extent of the model, m (the full specimen spans [-L/2, L/2])."""
         half = 0.5 * self.length
