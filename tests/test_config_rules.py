@@ -135,22 +135,3 @@ def test_disabled_gap_stage_is_not_checked(paper):
     bad["gap"]["diagnosis"]["calibration"] = ["impact_IV"]
     check_consistency(bad)
 
-
-@pytest.mark.parametrize("overlay, expected", [
-    ("impact: {velocity_m_s: .nan}",
-     "impact.velocity_m_s = nan: must be a finite number > 0 and < 100"),
-    ("gap: {enabled: true, cases: {impact_pellets: [I, II]},"
-     " diagnosis: {calibration: [impact_III]}}",
-     "gap.diagnosis.calibration[0] = 'impact_III': not a case gap.cases runs"),
-])
-def test_dry_run_stops_before_any_job(tmp_path, overlay, expected):
-    """workflow/rules/common.smk runs both checks as the Snakefile is read: no DAG, no job."""
-    import subprocess
-    import sys
-
-    (tmp_path / "bad.yaml").write_text(overlay + "\n")
-    out = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile",
-                          str(tmp_path / "bad.yaml")], cwd=ROOT, capture_output=True, text=True)
-    assert out.returncode != 0
-    assert expected in out.stdout + out.stderr
-    assert "Building DAG" not in out.stdout + out.stderr

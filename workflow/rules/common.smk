@@ -9,6 +9,12 @@ from cordsim.config_rules import check_consistency
 validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
 check_consistency(config)
 
+# --set-threads RULE=0 would reach numba.set_num_threads in the job: refuse it as the run starts
+for _rule, _threads in workflow.resource_settings.overwrite_threads.items():
+    _n = getattr(_threads, "raw", _threads)  # a Resource from the command line; expressions pass
+    if isinstance(_n, int) and _n < 1:
+        raise WorkflowError(f"--set-threads {_rule}={_n}: a rule needs threads >= 1")
+
 NUMBA_WARMUP = "results/.warmup/numba.done"
 
 # Source hashes, a param of each simulation rule: the sources its results depend on (solver,
