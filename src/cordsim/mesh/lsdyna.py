@@ -4,7 +4,9 @@ So a user can run the reproduced model in LS-DYNA or graft the cord into a human
 ``*PART`` per mesh part, ``*SECTION_SOLID`` ELFORM 2 (fully integrated selective-reduced, as in the
 paper), ``*MAT_OGDEN_RUBBER`` (MAT_077_O; one Ogden term, Prony cards for QLV) or ``*MAT_ELASTIC``,
 ``*NODE``, ``*ELEMENT_SOLID`` and the node / segment sets. Units: mm, ms, kg (force kN, stress
-GPa, density kg/mm^3), the usual human-body-model system; stated in the deck header.
+GPa, density kg/mm^3), the usual human-body-model system; stated in the deck header. The cards
+come from :func:`keyword_lines`; :func:`cordsim.scenarios.deck.write_deck` adds the impact case
+(pellet, support, contact, boundary conditions, pre-stretch, controls) for a runnable deck.
 
 Material mappings are the config's ``materials:`` entries (``mu_Pa, alpha, nu, density_kg_m3,
 viscoelastic: {reading, prony: [{G, beta_per_s}]}`` or ``E_Pa, nu, density_kg_m3``). MAT_077_O
@@ -38,14 +40,23 @@ _IGNORED_KEYS = {"model", "bulk_form", "viscoelastic"}  # bulk_form: the deck us
 
 def write_keyword(mesh: Mesh, materials: Mapping[str, Mapping[str, Any]], path: str | os.PathLike) -> None:
     """Write ``mesh`` with ``materials`` (part name -> material mapping) as a keyword deck."""
+    lines = ["*KEYWORD", "*TITLE", f"cordsim {mesh.meta.get('case', 'mesh')} mesh", UNITS_LINE,
+             *keyword_lines(mesh, materials), "*END"]
+    with atomic_path(path) as tmp:
+        tmp.write_text("\n".join(lines) + "\n")
+
+
+def keyword_lines(mesh: Mesh, materials: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The mesh's cards: parts (PID = part index + 1), sections, materials, nodes, elements and
+    the node / segment sets (:func:`node_set_ids`)."""
     missing = [p for p in mesh.part_names if p not in materials]
     if missing:
         raise ValueError(f"write_keyword: materials has no entry for parts {missing}; "
                          f"needed: {list(mesh.part_names)}")
-    lines = ["*KEYWORD", "*TITLE", f"cordsim {mesh.meta.get('case', 'mesh')} mesh", UNITS_LINE]
+    lines = []
     for pid, name in enumerate(mesh.part_names, start=1):
-        lines += ["*PART", name, "$ PID,SECID,MID", _fields(pid, pid, pid),
-                  "*SECTION_SOLID", "$ SECID,ELFORM", _fields(pid, 2)]
+        lines += ["*PART", name, "$ PID,SECID,MID", fields(pid, pid, pid),
+                  "*SECTION_SOLID", "$ SECID,ELFORM", fields(pid, 2)]
         lines += material_cards(pid, name, materials[name])
     lines += ["*NODE", "$    NID               X               Y               Z"]
     xyz = mesh.nodes * LENGTH
@@ -54,15 +65,18 @@ def write_keyword(mesh: Mesh, materials: Mapping[str, Mapping[str, Any]], path: 
     conn = mesh.hexes + 1
     lines += ["".join(f"{v:8d}" for v in (e, p + 1, *c))
               for e, (p, c) in enumerate(zip(mesh.part, conn), start=1)]
-    for sid, (name, ids) in enumerate(sorted(mesh.node_sets.items()), start=1):
-        lines += ["*SET_NODE_LIST_TITLE", name, _fields(sid)]
-        lines += _rows(ids + 1, 8)
+    for name, sid in node_set_ids(mesh).items():
+        lines += ["*SET_NODE_LIST_TITLE", name, fields(sid)]
+        lines += rows(mesh.node_sets[name] + 1, 8)
     for sid, (name, quads) in enumerate(sorted(mesh.face_sets.items()), start=1):
-        lines += ["*SET_SEGMENT_TITLE", name, _fields(sid)]
-        lines += _rows((quads + 1).ravel(), 4)
-    lines.append("*END")
-    with atomic_path(path) as tmp:
-        tmp.write_text("\n".join(lines) + "\n")
+        lines += ["*SET_SEGMENT_TITLE", name, fields(sid)]
+        lines += rows((quads + 1).ravel(), 4)
+    return lines
+
+
+def node_set_ids(mesh: Mesh) -> dict[str, int]:
+    """Node set name -> its SID in the deck (1, 2, ... in name order)."""
+    return {name: sid for sid, name in enumerate(sorted(mesh.node_sets), start=1)}
 
 
 def material_cards(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
@@ -75,7 +89,7 @@ def material_cards(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
             raise ValueError(f"write_keyword: material {name!r}: viscoelastic is only exported for Ogden")
         si = si_mapping({k: spec[k] for k in _ELASTIC_KEYS})
         return ["*MAT_ELASTIC", f"$ {name}", "$ MID,RO,E,PR",
-                _fields(mid, si["density"] * DENSITY, si["E"] * STRESS, si["nu"])]
+                fields(mid, si["density"] * DENSITY, si["E"] * STRESS, si["nu"])]
     raise ValueError(f"write_keyword: material {name!r} has keys {sorted(spec)}; expected "
                      f"{sorted(_OGDEN_KEYS)} (+ viscoelastic) or {sorted(_ELASTIC_KEYS)}")
 
@@ -97,20 +111,21 @@ def _ogden(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
         mu, nu = mu_inf, (3 * bulk - 2 * mu0_inf) / (6 * bulk + 2 * mu0_inf)
     lines = ["*MAT_OGDEN_RUBBER", f"$ {name}: one-term Ogden, viscoelastic reading {reading!r}",
              "$ MID,RO,PR,N,NV,G,SIGF,REF",
-             _fields(mid, si["density"] * DENSITY, nu, 0, len(prony) or 6, 0.0, 0.0, 0.0),
-             "$ MU1", _fields(mu * STRESS), "$ ALPHA1", _fields(alpha)]
+             fields(mid, si["density"] * DENSITY, nu, 0, len(prony) or 6, 0.0, 0.0, 0.0),
+             "$ MU1", fields(mu * STRESS), "$ ALPHA1", fields(alpha)]
     if prony:
         lines.append("$ GI,BETAI")
-        lines += [_fields(p["G"] * mu0 * STRESS, p["beta"] * PER_TIME) for p in prony]
+        lines += [fields(p["G"] * mu0 * STRESS, p["beta"] * PER_TIME) for p in prony]
     return lines
 
 
-def _fields(*values: float | int) -> str:
+def fields(*values: float | int) -> str:
     """One card in LS-DYNA's comma-delimited free format, full precision (a 10-character field
     would keep 4 digits of the tiny values mm-ms-kg-GPa gives the cord: mu = 2.09e-7 GPa)."""
     return ",".join(str(int(v)) if isinstance(v, (int, np.integer)) else f"{float(v):.10g}" for v in values)
 
 
-def _rows(ids: np.ndarray, per_line: int) -> list[str]:
+def rows(ids: np.ndarray, per_line: int) -> list[str]:
+    """IDs (1-based) as set cards of ``per_line`` 10-character fields."""
     ids = np.asarray(ids)
     return ["".join(f"{int(v):10d}" for v in ids[i:i + per_line]) for i in range(0, len(ids), per_line)]
