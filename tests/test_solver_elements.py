@@ -75,6 +75,23 @@ def test_inverted_element_raises_with_its_id(elastic, formulation):
     assert "element 1" in str(info.value) and "inverted" in str(info.value)
 
 
+@pytest.mark.parametrize("value", [np.nan, np.inf])
+def test_non_finite_node_coordinate_names_the_node(elastic, value):
+    """The first bad node and its first element, the same on every repeat."""
+    mesh = box_mesh((2e-3, 1e-3, 1e-3), (2, 1, 1))
+    node = int(mesh.hexes[1, 6])
+    mesh.nodes[node, 1] = value
+    messages = set()
+    for _ in range(3):
+        with pytest.raises(SimulationError) as info:
+            Engine(mesh, {"box": PartSpec(elastic, "full")})
+        messages.add(str(info.value))
+    first_user = int(np.flatnonzero((mesh.hexes == node).any(axis=1))[0])
+    x, _, z = mesh.nodes[node].tolist()
+    assert messages == {f"non-finite reference coordinate at node {node} ({x!r}, {value!r}, "
+                        f"{z!r}) m, first used by element {first_user} (part 'box') at t = 0 s"}
+
+
 def test_bad_formulation_rejected(elastic):
     with pytest.raises(ValueError, match="formulation = 'bogus'"):
         PartSpec(elastic, "bogus")

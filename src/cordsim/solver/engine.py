@@ -121,6 +121,17 @@ class Engine:
             if bc.nodes.size and (bc.nodes.min() < 0 or bc.nodes.max() >= n_nodes):
                 raise ValueError(f"boundary condition node ids must lie in [0, {n_nodes - 1}]")
 
+        # before the geometry: a NaN coordinate would pass its det J0 <= 0 test (min(inf, nan)
+        # is inf) and surface later in whichever element the threads reach first
+        bad_nodes = np.flatnonzero(~np.isfinite(self.X).all(axis=1))
+        if bad_nodes.size:
+            node = int(bad_nodes[0])
+            users = np.flatnonzero((self.hexes == node).any(axis=1))
+            used = (f", first used by element {int(users[0])} (part "
+                    f"{self.part_names[self.part_of[users[0]]]!r})" if users.size else "")
+            raise SimulationError(f"non-finite reference coordinate at node {node} "
+                                  f"({', '.join(map(repr, self.X[node].tolist()))}) m{used}",
+                                  time=0.0)
         self.V0, self.B, self.gamma, nodal_volume, min_det = hex8.reference_geometry(
             self.X, self.hexes, hex8.DN_GAUSS, hex8.N_GAUSS, hex8.HOURGLASS_BASE)
         if all(spec.formulation == "full" for spec in parts.values()):
