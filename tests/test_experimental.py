@@ -47,6 +47,13 @@ def test_valid_file_reads_in_si(root):
     assert (df["source"] == "digitised").all()
 
 
+def test_hidden_files_are_not_curves(root):
+    """A temporary ``.<name>.XXXX.csv`` (an interrupted copy or write) is not read as a trial."""
+    path = write(root, "cord_compression", "jannesar_0.32.csv", GOOD)
+    write(root, "cord_compression", ".jannesar_0.32.csv.k3x9.csv", GOOD[:20])
+    assert ex.find_files("cord_compression", root) == [path]
+
+
 def test_impact_trial_reads_time_and_displacement_in_si(root):
     path = write(root, "impact", "pelletI_1.csv", "pellet,trial,time_ms,displacement_mm\n"
                  "I,1,0.0,0.0\nI,1,0.5,1.1\nI,1,1.0,2.0\n")

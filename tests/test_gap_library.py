@@ -187,3 +187,19 @@ def test_indentation_case_gives_force_on_the_compression_grid():
     with pytest.raises(ValueError, match="no entry for rate 5"):
         run_case(Case("indentation", "5"), mesh, MATERIALS, {"friction": 0.1}, {},
                  {"model": model}, settings)
+
+
+def test_load_library_skips_a_killed_write_and_names_a_truncated_run(tmp_path):
+    """``.<run>.XXXX.nc`` (a write killed before its rename) is no run; a truncated run is an
+    error naming its file, not h5py's anonymous OSError."""
+    import xarray as xr
+
+    from cordsim.gap.pipeline import load_library
+    from cordsim.io import write_netcdf
+
+    write_netcdf(xr.Dataset({"u": ("t", [0.0, 1.0], {"units": "m"})}), tmp_path / "a.nc")
+    (tmp_path / ".b.nc.x7q2.nc").write_bytes(b"\x89HDF\r\n")
+    assert list(load_library(tmp_path)) == ["a"]
+    (tmp_path / "b.nc").write_bytes((tmp_path / "a.nc").read_bytes()[:100])
+    with pytest.raises(OSError, match=rf"{tmp_path / 'b.nc'}: not a readable netCDF file"):
+        load_library(tmp_path)

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from cordsim.io import atomic_path, read_netcdf, write_csv, write_netcdf
+from cordsim.io import atomic_path, listed, read_netcdf, write_csv, write_netcdf
 
 
 def test_atomic_writes_leave_no_temporary_and_honour_the_umask(tmp_path):
@@ -70,3 +70,18 @@ def test_netcdf_source_must_be_one_of_the_known(tmp_path):
     with pytest.raises(ValueError, match="source = 'measured'; allowed: simulated, virtual"):
         write_netcdf(small_dataset(), tmp_path / "a.nc", source="measured")
     assert not (tmp_path / "a.nc").exists()
+
+
+def test_listing_skips_what_a_killed_atomic_write_leaves(tmp_path):
+    """A kill between an atomic write and its rename leaves ``.<name>.XXXX.nc``: not a result."""
+    write_netcdf(small_dataset(), tmp_path / "run.nc")
+    (tmp_path / ".other.nc.k3x9_a1.nc").write_bytes(b"partial")  # atomic_path's mkstemp form
+    assert listed(tmp_path, "*.nc") == [tmp_path / "run.nc"]
+
+
+def test_truncated_netcdf_is_an_error_naming_the_file(tmp_path):
+    path = tmp_path / "run.nc"
+    write_netcdf(small_dataset(), path)
+    path.write_bytes(path.read_bytes()[:200])
+    with pytest.raises(OSError, match=rf"{path}: not a readable netCDF file .*rerun the job"):
+        read_netcdf(path)

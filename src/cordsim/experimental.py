@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from cordsim.io import listed
 from cordsim.units import split_unit, to_si
 
 KINDS: tuple[str, ...] = ("cord_compression", "pia_tension", "indentation", "impact")
@@ -45,7 +46,7 @@ def load_schema(kind: str, root: str | Path | None = None) -> dict[str, Any]:
 def find_files(kind: str, root: str | Path | None = None) -> list[Path]:
     """The CSV files a user placed for ``kind``, sorted by name (empty when none)."""
     schema = load_schema(kind, root)
-    return sorted((Path(root or experimental_dir()) / schema["directory"]).glob("*.csv"))
+    return listed(Path(root or experimental_dir()) / schema["directory"], "*.csv")
 
 
 def read_curve(path: str | Path, kind: str, root: str | Path | None = None) -> pd.DataFrame:

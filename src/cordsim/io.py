@@ -55,6 +55,13 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         tmp_path.unlink(missing_ok=True)
 
 
+def listed(directory: str | os.PathLike, pattern: str) -> list[Path]:
+    """The files of ``directory`` matching ``pattern``, sorted, without hidden ones: the
+    ``.<name>.XXXX<suffix>`` an :func:`atomic_path` write killed before its rename leaves (and
+    editors' and the OS's dot files) are never results."""
+    return sorted(p for p in Path(directory).glob(pattern) if not p.name.startswith("."))
+
+
 CONVENTIONS = "CF-1.10"
 #: what a dataset's ``source`` attribute may say: a cordsim simulation; one built on virtual
 #: (generated, not measured) data; a simulation of the smoke configuration (coarse and short,
@@ -88,9 +95,14 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike, source: str = "simulat
 
 def read_netcdf(path: str | os.PathLike) -> xr.Dataset:
     """Load a dataset written by :func:`write_netcdf` fully into memory (the file is closed),
-    its boolean attributes as ``bool``."""
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        ds = ds.load()
+    its boolean attributes as ``bool``. An unreadable file (truncated, not netCDF) is an
+    :class:`OSError` that names it."""
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as err:  # h5py's messages name no file
+        raise OSError(f"{path}: not a readable netCDF file ({err}); a run interrupted while "
+                      "copying it? Delete it and rerun the job that writes it") from err
     for name in str(ds.attrs.get(BOOLEANS, "")).split():
         ds.attrs[name] = bool(ds.attrs[name])
     return ds

@@ -27,7 +27,7 @@ from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_lib
 from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
-from cordsim.io import read_netcdf
+from cordsim.io import listed, read_netcdf
 from cordsim.mesh import Mesh, build, load
 from cordsim.mesh.spec import catalogue, spec_from_config
 
@@ -90,7 +90,7 @@ def read_library(paths: Sequence[str | Path]) -> dict[str, xr.Dataset]:
 
 def load_library(library_dir: str | Path) -> dict[str, xr.Dataset]:
     """Every library run in ``library_dir`` by run name."""
-    files = sorted(Path(library_dir).glob("*.nc"))
+    files = listed(library_dir, "*.nc")
     if not files:
         raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); build "
                          "one: to try the command, the coarse demo library `snakemake -j2 "
