@@ -98,3 +98,52 @@ def test_enum_and_integer_fields(root):
 def test_unknown_kind_lists_the_allowed_kinds():
     with pytest.raises(ex.ExperimentalDataError, match=r"kind 'brain' is unknown; allowed"):
         ex.load_schema("brain")
+
+
+EXAMPLE = ex.experimental_dir().parents[1] / "examples" / "diagnose" / "experiment" / "impact"
+
+
+def impact_copy(root, edit):
+    """The example trial I_01 with ``edit`` applied to its (pandas) table, in ``root``."""
+    import pandas as pd
+
+    df = pd.read_csv(EXAMPLE / "I_01.csv")
+    path = root / "impact" / "I_01.csv"
+    edit(df).to_csv(path, index=False)
+    return path
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda df: df.assign(displacement_mm=df.displacement_mm * 1e-3),
+     r"column 'displacement_mm' peaks at 0.00\d+ mm; .*given in metres\?"),
+    (lambda df: df.assign(time_ms=df.time_ms * 1e-3),
+     r"column 'time_ms' spans 0.00\d+ ms; .*given in seconds\?"),
+    (lambda df: df.assign(displacement_mm=-df.displacement_mm),
+     r"column 'displacement_mm' is mostly negative \(\d+% of rows\): sign flipped\?"),
+    (lambda df: df.assign(time_ms=df.time_ms + 12.0),
+     r"column 'time_ms' starts at 12 ms; time is measured from first contact"),
+])
+def test_implausible_impact_trial_names_file_column_and_likely_cause(root, edit, message):
+    path = impact_copy(root, edit)
+    with pytest.raises(ex.ExperimentalDataError, match=rf"^{path}: {message}"):
+        ex.read_curve(path, "impact", root)
+
+
+def test_indentation_force_in_millinewtons_is_named(root):
+    path = write(root, "indentation", "r50.csv", "compression_rate_per_s,transverse_compression,"
+                 "force_N\n50,0.1,200\n50,0.2,600\n")
+    with pytest.raises(ex.ExperimentalDataError, match=rf"^{path}: column 'force_N' peaks at 600 "
+                       r"N; .*given in mN\?"):
+        ex.read_curve(path, "indentation", root)
+
+
+@pytest.mark.parametrize("content, message", [
+    (b"", "empty file"),
+    (b"pellet,trial,time_ms,displacement_mm\nI,1,0.0,0.1\nI,1,0.2\xe9,1.0\n",
+     r"row 3 \(byte 56, 0xe9\) is not UTF-8"),
+])
+def test_unreadable_file_names_the_file(root, content, message):
+    path = root / "impact" / "I_01.csv"
+    path.write_bytes(content)
+    with pytest.raises(ex.ExperimentalDataError, match=rf"^{path}: {message}"):
+        ex.read_curve(path, "impact", root)

@@ -59,7 +59,14 @@ def read_curve(path: str | Path, kind: str, root: str | Path | None = None) -> p
     path = Path(path)
     schema = load_schema(kind, root)
     fields = {f["name"]: f for f in schema["fields"]}
-    df = pd.read_csv(path, dtype=str, keep_default_na=False)
+    try:
+        df = pd.read_csv(path, dtype=str, keep_default_na=False, encoding="utf-8")
+    except pd.errors.EmptyDataError:
+        raise ExperimentalDataError(f"{path}: empty file; a header row and at least 2 data "
+                                    "rows are required") from None
+    except UnicodeDecodeError:
+        raise ExperimentalDataError(f"{path}: {_not_utf8(path.read_bytes())}; save the file "
+                                    "as UTF-8 CSV") from None
     unknown = [c for c in df.columns if c not in fields]
     if unknown:
         raise ExperimentalDataError(
@@ -77,7 +84,52 @@ def read_curve(path: str | Path, kind: str, root: str | Path | None = None) -> p
         out[base] = to_si(name, values) if fields[name]["type"] != "string" else values
     if "source" not in out:
         out["source"] = ["digitised"] * len(df)
-    return pd.DataFrame(out)
+    out = pd.DataFrame(out)
+    problem = MAGNITUDE_CHECKS.get(kind, lambda df: None)(out)
+    if problem:
+        raise ExperimentalDataError(f"{path}: {problem}")
+    return out
+
+
+def _not_utf8(raw: bytes) -> str:
+    """Where the first non-UTF-8 byte of ``raw`` is (pandas reports it within a chunk)."""
+    try:
+        raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        row = raw[:err.start].count(b"\n") + 1
+        return f"row {row} (byte {err.start}, 0x{raw[err.start]:02x}) is not UTF-8"
+    return "not UTF-8"
+
+
+def _impact_magnitudes(df: pd.DataFrame) -> str | None:
+    """A 7 g pellet at 3-5 m/s compresses the cord millimetres within milliseconds of first
+    contact (Persson 2009): what a unit slip, a flipped sign or another time origin looks like."""
+    t_ms, d_mm = 1e3 * df["time"].to_numpy(), 1e3 * df["displacement"].to_numpy()
+    if np.mean(d_mm < 0) > 0.5:
+        return (f"column 'displacement_mm' is mostly negative ({np.mean(d_mm < 0):.0%} of rows): "
+                "sign flipped? (positive is towards the support, into the cord)")
+    if d_mm.max() < 0.05:
+        return (f"column 'displacement_mm' peaks at {d_mm.max():.3g} mm; an impact deforms the "
+                "cord millimetres: given in metres?")
+    if t_ms[-1] - t_ms[0] < 0.05:
+        return (f"column 'time_ms' spans {t_ms[-1] - t_ms[0]:.3g} ms; an impact lasts "
+                "milliseconds: given in seconds?")
+    if abs(t_ms[0]) > 1.0:
+        return (f"column 'time_ms' starts at {t_ms[0]:.4g} ms; time is measured from first "
+                "contact (0 ms): shift it so the trajectory starts there")
+    return None
+
+
+def _indentation_magnitudes(df: pd.DataFrame) -> str | None:
+    """The paper's indentation forces (5 mm indenter, to 70%) are a few newtons."""
+    if df["force"].max() > 50.0:
+        return (f"column 'force_N' peaks at {df['force'].max():.4g} N; indentation forces are a "
+                "few N: given in mN?")
+    return None
+
+
+#: per kind, the one-line magnitude problem of a curve that passed its schema (None: plausible)
+MAGNITUDE_CHECKS = {"impact": _impact_magnitudes, "indentation": _indentation_magnitudes}
 
 
 def _check_field(path: Path, field: dict[str, Any], raw: list[str], convention: str) -> list[Any]:
