@@ -216,6 +216,24 @@ def _cmd_diagnose(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_check_data(p: argparse.ArgumentParser) -> None:
+    p.add_argument("folder", metavar="DIR",
+                   help="experiment folder with impact/*.csv and/or indentation/*.csv")
+
+
+def _cmd_check_data(args: argparse.Namespace) -> int:
+    from cordsim.experimental import check_folder
+    if not Path(args.folder).is_dir():
+        raise ValueError(f"DIR = {args.folder!r}: not a directory")
+    results = check_folder(args.folder)
+    if not results:
+        raise ValueError(f"DIR = {args.folder!r}: no impact/*.csv or indentation/*.csv files "
+                         "(data/experimental/README.md: the schema)")
+    for path, problem in results:
+        print(problem or f"{path}: ok")
+    return 2 if any(problem for _, problem in results) else 0
+
+
 def _add_virtual(p: argparse.ArgumentParser) -> None:
     p.add_argument("--effect", action="append", required=True, metavar="NAME",
                    help="hidden effect (none, a candidate or an outside one; twice for two)")
@@ -313,6 +331,14 @@ COMMANDS: dict[str, Command] = {
         "cordsim diagnose examples/diagnose --out results/gap/example \\\n"
         "    --config config/config.yaml config/smoke.yaml",
         _add_diagnose, _cmd_diagnose),
+    "check-data": Command(
+        "check an experiment folder's curves against the schema and the cases' magnitudes",
+        "Validate every impact/*.csv and indentation/*.csv of an experiment folder as `cordsim\n"
+        "diagnose` reads it (schema: data/experimental/README.md; magnitudes: millimetres over\n"
+        "milliseconds from first contact for an impact, newtons for an indentation) without a\n"
+        "library: one line per file, `ok` or its problem; exit status 2 if any file is bad.",
+        "cordsim check-data examples/diagnose/experiment",
+        _add_check_data, _cmd_check_data),
     "virtual-experiment": Command(
         "virtual trials with a hidden effect (labelled virtual)",
         "Run the model with a hidden effect (or none) on the configured virtual meshes and\n"

@@ -49,6 +49,22 @@ def find_files(kind: str, root: str | Path | None = None) -> list[Path]:
     return listed(Path(root or experimental_dir()) / schema["directory"], "*.csv")
 
 
+def check_folder(folder: str | Path) -> list[tuple[Path, str | None]]:
+    """Each impact and indentation curve of an experiment folder (``impact/*.csv``,
+    ``indentation/*.csv``) with its problem, the :class:`ExperimentalDataError` message (None:
+    valid): what ``cordsim check-data`` prints, no library needed."""
+    out: list[tuple[Path, str | None]] = []
+    for kind in ("impact", "indentation"):
+        for path in listed(Path(folder) / load_schema(kind)["directory"], "*.csv"):
+            try:
+                read_curve(path, kind)
+            except ExperimentalDataError as err:
+                out.append((path, str(err)))
+            else:
+                out.append((path, None))
+    return out
+
+
 def read_curve(path: str | Path, kind: str, root: str | Path | None = None) -> pd.DataFrame:
     """Read and validate one curve file; returns SI columns, ``source`` filled in.
 
