@@ -122,8 +122,14 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   relax_max_cycles: 50000
   energy_tolerance: 0.05       # solver stops if |balance error| > 5% of the largest energy
   formulation: full            # paper: fully integrated hexahedra
+  compression_reference: nominal  # transverse compression = on-axis deformation / the section's
+                               # depth as meshed, before the pre-stretch | relaxed: / the relaxed,
+                               # pre-stretched depth at impact (docs/reproduction.md)
+  rate_measure: loading_mean   # Fig. 12's per-element rate: strain at the maximum deformation
+                               # over the loading time | sampled_max: the largest rate over any
+                               # strain_rate_interval_us of the contact (docs/reproduction.md)
   rate_threshold_per_s: 77.22  # paper: highest calibrated strain rate (Fig. 12)
-  strain_rate_interval_us: 100.0  # sampling of the Fig. 12 'maximum mean strain rate'
+  strain_rate_interval_us: 100.0  # the sampled_max rate's sampling interval
                                # (cordsim.solver.strain_rate; assumptions.csv)
   max_dt_us: 2.0               # step bound: the pia-free model (cord alone ~35 us) would let the
                                # pellet move a node 10-20% of an element per step (pia: ~1 us)

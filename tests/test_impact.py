@@ -65,7 +65,10 @@ def test_thickness_and_compression():
     assert h == pytest.approx(5e-3)
     assert metrics.transverse_thickness(x, np.array([1, 2])) == pytest.approx(2e-3)
     np.testing.assert_allclose(metrics.transverse_compression([5e-3, 2e-3], 5e-3), [0.0, 0.6])
-    with pytest.raises(ValueError, match="h0 = 0"):
+    # the same 3 mm lost over the 6 mm depth the section had before it was pre-stretched
+    np.testing.assert_allclose(metrics.transverse_compression([5e-3, 2e-3], 5e-3, 6e-3),
+                               [0.0, 0.5])
+    with pytest.raises(ValueError, match="depth = 0"):
         metrics.transverse_compression(1.0, 0.0)
 
 
@@ -136,6 +139,39 @@ def test_plan_names_every_pellet_and_reading():
     assert run["materials"]["cord"]["viscoelastic"]["reading"] == "normalized"
     assert set(run["materials"]) == {"cord", "pia"}  # pia_linear changes do not rerun impacts
     assert mats["cord"]["viscoelastic"]["reading"] == "overstress"  # the config is not mutated
+
+
+def test_loading_mean_rate_is_the_strain_at_maximum_deformation_over_the_loading_time():
+    """A homogeneous isochoric compression at constant logarithmic rate r from first contact
+    (t = 0.2 ms) to the pellet's maximum deformation (t = 1.4 ms) and back: the loading-mean
+    rate is r exactly (the effective measure of ln U over the loading time), in every element,
+    even though the field frames straddle the peak and the motion reverses after it."""
+    from cordsim.solver import hex8
+    from cordsim.solver.boxmesh import box_mesh
+    mesh = box_mesh((2e-3, 3e-3, 4e-3), (2, 2, 2))
+    B = hex8.reference_geometry(mesh.nodes, mesh.hexes, hex8.DN_GAUSS, hex8.N_GAUSS,
+                                hex8.HOURGLASS_BASE)[1]
+    r, t_contact, t_peak = 150.0, 0.2e-3, 1.4e-3
+    field_times = np.arange(0.0, 2.05e-3, 0.1e-3)
+    times = np.arange(0.0, 2.0e-3, 0.01e-3)
+
+    def strain(t):  # log strain in y since contact, rising to the peak and falling after it
+        return -r * np.clip(np.minimum(t, 2 * t_peak - t) - t_contact, 0.0, None)
+
+    def displacement(t):
+        e = strain(t)
+        F = np.diag([np.exp(-e / 2), np.exp(e), np.exp(-e / 2)])
+        return mesh.nodes @ F.T - mesh.nodes
+    ds = xr.Dataset({
+        "displacement": (("field_time", "node", "component"),
+                         np.stack([displacement(t) for t in field_times])),
+        "pellet_displacement": ("time", -strain(times)),
+        "time_from_contact": ("time", times - t_contact)},
+        coords={"time": times, "field_time": field_times})
+    eng = SimpleNamespace(X=mesh.nodes, hexes=mesh.hexes, B=B)
+    rate = impact.loading_mean_strain_rate(eng, ds)
+    np.testing.assert_allclose(rate.values, r, rtol=1e-9)
+    assert rate.attrs["loading_time_s"] == pytest.approx(t_peak - t_contact)
 
 
 VELOCITIES = pd.DataFrame({"pellet": ["I", "II", "III"], "min_m_s": [2.6, 2.2, 2.8],
@@ -510,7 +546,8 @@ def test_run_impact_reports_the_sampled_rate_and_its_cost(mesh, materials):
     np.testing.assert_allclose(ds.max_contact_strain_rate.values, rate.values, rtol=1e-12)
     assert ds.attrs["rate_window_end_s"] == pytest.approx(1e-3, abs=2e-6)
     cord = ds.element_part.values == 0
-    sampled = ds.attrs["cord_fraction_above_rate_threshold"]
+    assert ds.attrs["rate_measure"] == "loading_mean"  # the default; sampled_max kept beside it
+    sampled = ds.attrs["cord_fraction_above_rate_threshold_sampled_max"]
     instantaneous = ds.attrs["cord_fraction_above_rate_threshold_instantaneous"]
     assert 0.0 < sampled <= instantaneous
     assert rate.values[cord].max() > 77.22  # the pellet does load part of the cord fast
@@ -521,9 +558,16 @@ def test_run_impact_reports_the_sampled_rate_and_its_cost(mesh, materials):
     # posterior node rests on the support within 1 um) and the 10 us history's interpolation
     # (< 1 um): 20 um against ~4 mm of travel
     h = float(ds.midspan_thickness.values[0])
-    h0 = h / (1.0 - float(ds.transverse_compression.values[0]))
+    relaxed = ds.transverse_compression_relaxed
+    h0 = relaxed.attrs["reference_thickness_m"]
+    assert h0 - h == pytest.approx(h0 * float(relaxed.values[0]), rel=1e-12)
     travel = np.interp(ds.field_time.values[0], ds.time.values, ds.pellet_displacement.values)
     assert travel > 3e-3 and h0 - h == pytest.approx(travel, abs=20e-6)
+    # the reported (nominal) compression: the same thickness lost over the section's depth as
+    # meshed, which the 8% pre-stretch had narrowed by about 1 / sqrt(1.08)
+    nominal = ds.transverse_compression.attrs["reference_thickness_m"]
+    assert nominal * float(ds.transverse_compression.values[0]) == pytest.approx(h0 - h)
+    assert h0 / nominal == pytest.approx(1.08**-0.5, rel=0.01)
     a = ds.attrs
     assert a["dynamic_cycles"] == a["cycles"] > 0 and a["relax_cycles"] > 0
     assert a["ns_per_element_cycle"] == pytest.approx(

@@ -14,6 +14,8 @@ $defs:
     description: impact keys a study's runs override, on every run of the study alike
     properties:
       end_at: {enum: [end_time, max_deformation, separation]}
+      compression_reference: {enum: [nominal, relaxed]}
+      rate_measure: {enum: [loading_mean, sampled_max]}
       subcycle: {type: integer, minimum: 1, maximum: 64}
   positive: {type: number, exclusiveMinimum: 0}
   prony_term:
@@ -275,6 +277,8 @@ properties:
       max_dt_us: {type: number, exclusiveMinimum: 0, maximum: 1000}
       subcycle: {type: integer, minimum: 1, maximum: 64}
       end_at: {enum: [end_time, max_deformation, separation]}
+      compression_reference: {enum: [nominal, relaxed]}
+      rate_measure: {enum: [loading_mean, sampled_max]}
   figures:
     type: object
     additionalProperties: false

@@ -130,22 +130,30 @@ def fig9(runs: Mapping[str, xr.Dataset], curves: Sequence[pd.DataFrame],
 
 def fig12(runs: Mapping[str, xr.Dataset], paper_fraction: Mapping[str, float],
           threshold: float, reading: str) -> plt.Figure:
-    """Cord volume fraction at or above each maximum strain rate; ``paper_fraction``: pellet ->
-    the paper's fraction above ``threshold`` (77.22 /s)."""
+    """Cord volume fraction at or above each strain rate, by the run's ``rate_measure`` (solid:
+    the measure the reproduction reads) and the other measure beside it (dashed);
+    ``paper_fraction``: pellet -> the paper's fraction above ``threshold`` (77.22 /s)."""
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    first = _pellets(runs)[0]
+    measure = first.attrs["rate_measure"]
+    other = next(v for v in first.data_vars if v.startswith("cord_rate_fraction_"))
+    interval_us = 1e6 * first.attrs["strain_rate_interval_s"]
+    labels = {"loading_mean": "loading-phase mean rate",
+              "sampled_max": f"largest rate over {interval_us:.4g} us"}
     for ds, color in zip(_pellets(runs), ("tab:blue", "tab:orange", "tab:green")):
         name = ds.attrs["pellet"]
         model = 100 * ds.attrs["cord_fraction_above_rate_threshold"]
-        whole = 100 * ds.attrs["cord_fraction_above_rate_threshold_whole_run"]
+        alt = ds[other].attrs["rate_measure"]
+        alt_value = 100 * ds.attrs[f"cord_fraction_above_rate_threshold_{alt}"]
         ax.plot(ds.rate_threshold, 100 * ds.cord_rate_fraction, "-", color=color,
-                label=f"Pellet {name}: model {model:.1f}% (whole record: {whole:.1f}%)")
+                label=f"Pellet {name}, {labels[measure]}: {model:.1f}%")
+        ax.plot(ds.rate_threshold, 100 * ds[other], "--", color=color, lw=0.8,
+                label=f"Pellet {name}, {labels[alt]}: {alt_value:.1f}%")
         ax.plot([threshold], [100 * paper_fraction[name]], "s", color=color, mfc="none",
                 label=f"Pellet {name}: paper {100 * paper_fraction[name]:.1f}%")
     ax.axvline(threshold, color="0.5", ls="--", lw=0.8)
     ax.set_xscale("log")
-    interval_us = 1e6 * _pellets(runs)[0].attrs["strain_rate_interval_s"]
-    ax.set_xlabel(f"maximum mean strain rate over the contact (1/s), sampled over "
-                  f"{interval_us:.4g} us")
+    ax.set_xlabel("strain rate of each cord element over the contact (1/s)")
     ax.set_ylabel("cord volume fraction at or above (%)")
     ax.legend(fontsize=7)
     ax.set_title(f"Fig. 12: cord strain rates (calibrated up to {threshold:g} /s); QLV {reading}",

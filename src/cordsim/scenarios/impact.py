@@ -43,7 +43,7 @@ import pandas as pd
 import xarray as xr
 
 from cordsim.analysis import split_phases
-from cordsim.analysis.volume_fraction import fraction_at_or_above
+from cordsim.analysis.volume_fraction import cumulative_distribution, fraction_at_or_above
 from cordsim.mesh.spec import MeshSpec
 from cordsim.scenarios import metrics
 from cordsim.scenarios.common import build_parts, full_model_factor, model_fraction, symmetry_bcs
@@ -95,6 +95,16 @@ class Pellet:
 
 #: how an impact run ends (ImpactSettings.end_at)
 END_AT = ("end_time", "max_deformation", "separation")
+#: the thickness transverse compression divides the on-axis deformation by
+#: (ImpactSettings.compression_reference): ``nominal`` -- the section's depth as meshed, before
+#: the pre-stretch (the model's stated dimensions); ``relaxed`` -- the depth of the relaxed,
+#: pre-stretched section at impact (3.8% less at 8%: 1 / sqrt(1.08))
+COMPRESSION_REFERENCES = ("nominal", "relaxed")
+#: the per-element strain rate Fig. 12 counts (ImpactSettings.rate_measure):
+#: ``loading_mean`` -- the mean rate of the loading phase, each element's effective strain at
+#: the pellet's maximum deformation over the time from first contact to it;
+#: ``sampled_max`` -- the largest rate over any sampling interval of the contact
+RATE_MEASURES = ("loading_mean", "sampled_max")
 
 
 @dataclass(frozen=True)
@@ -113,7 +123,10 @@ class ImpactSettings:
     termination sensor: the run ends one field interval after the pellet turns back,
     :func:`past_max_deformation`; the mesh-convergence runs, which need nothing later) or
     ``separation`` (the run ends just after the pellet leaves the cord, :func:`past_separation`;
-    the studies' runs, whose outputs all end there)."""
+    the studies' runs, whose outputs all end there); ``compression_reference`` and
+    ``rate_measure``: which definition the run's reported compression and Fig. 12 fraction use
+    (:data:`COMPRESSION_REFERENCES`, :data:`RATE_MEASURES`; the dataset keeps the others beside
+    them)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -134,6 +147,8 @@ class ImpactSettings:
     max_dt: float = 2e-6
     subcycle: int = 1
     end_at: str = "end_time"
+    compression_reference: str = "nominal"
+    rate_measure: str = "loading_mean"
 
     def __post_init__(self) -> None:
         _check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -169,6 +184,11 @@ class ImpactSettings:
         _check("subcycle", self.subcycle,
                isinstance(self.subcycle, int) and 1 <= self.subcycle <= 64, "integer in [1, 64]")
         _check("end_at", self.end_at, self.end_at in END_AT, ", ".join(END_AT))
+        _check("compression_reference", self.compression_reference,
+               self.compression_reference in COMPRESSION_REFERENCES,
+               ", ".join(COMPRESSION_REFERENCES))
+        _check("rate_measure", self.rate_measure, self.rate_measure in RATE_MEASURES,
+               ", ".join(RATE_MEASURES))
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -492,12 +512,14 @@ def system_energy_error(ds: xr.Dataset, pellet_mass: float, gravity: float) -> x
         "share)"})
 
 
-def midspan_history(mesh, ds: xr.Dataset) -> dict[str, xr.Variable]:
+def midspan_history(mesh, ds: xr.Dataset, reference: str = "nominal") -> dict[str, xr.Variable]:
     """Mid-span (z = 0) thickness on the pellet axis, compression and cross-section areas at
     every field time. The thickness is that of the section's outer nodes on the axis x = 0 (the
     anterior node under the pellet's centre, the posterior one on the support): the section's
     whole y extent would also count the flanks, which bulge up beside a narrow pellet (measured
-    at 0.8 mm: 71/62/60% for pellets I/II/III from the extent against the axis' rising trend)."""
+    at 0.8 mm: 71/62/60% for pellets I/II/III from the extent against the axis' rising trend).
+    Compression is the thickness lost since the impact began over the ``reference`` thickness
+    (:data:`COMPRESSION_REFERENCES`); ``transverse_compression_<other>`` holds the other."""
     sets = mesh.node_sets
     plane = sets["symmetry_z"] if "symmetry_z" in sets else np.flatnonzero(
         np.isclose(mesh.nodes[:, 2], 0.0, atol=1e-9))
@@ -512,16 +534,24 @@ def midspan_history(mesh, ds: xr.Dataset) -> dict[str, xr.Variable]:
     h = np.array([metrics.transverse_thickness(x, on_axis) for x in x_all])
     area = np.array([[metrics.section_area(x, quads, (part == k).astype(float))
                       for k in range(len(mesh.part_names))] for x in x_all])
-    comp = metrics.transverse_compression(h, h[0])
+    depth = {"nominal": metrics.transverse_thickness(mesh.nodes, on_axis), "relaxed": h[0]}
+    _check("compression_reference", reference, reference in depth,
+           ", ".join(COMPRESSION_REFERENCES))
     reduction = 1.0 - area / area[0]
     total_red = 1.0 - area.sum(axis=1) / area[0].sum()
+    compression = {}
+    for key in COMPRESSION_REFERENCES:
+        name = "transverse_compression" if key == reference else f"transverse_compression_{key}"
+        compression[name] = xr.Variable(("field_time",), metrics.transverse_compression(
+            h, h[0], depth[key]), {
+            "units": "1", "reference_thickness_m": depth[key],
+            "long_name": "mid-span transverse compression (h(0) - h) / h_ref on the pellet axis, "
+            f"h_ref the {key} depth"})
     return {
         "midspan_thickness": xr.Variable(("field_time",), h, {
             "units": "m", "long_name": "anterior-posterior thickness of the mid-span section "
             "on the pellet axis"}),
-        "transverse_compression": xr.Variable(("field_time",), comp, {
-            "units": "1", "long_name": "mid-span transverse compression 1 - h / h(0) on the "
-            "pellet axis"}),
+        **compression,
         "section_area": xr.Variable(("field_time", "part"), area, {
             "units": "m2", "long_name": "mid-span cross-section area per part (this model's "
             "share)"}),
@@ -536,6 +566,37 @@ def midspan_history(mesh, ds: xr.Dataset) -> dict[str, xr.Variable]:
 #: (rates log-spaced 1 to 10^4 /s: the model's cord reaches thousands per second under the pellet)
 RATE_GRID = np.geomspace(1.0, 1e4, 161)
 STRAIN_GRID = np.linspace(0.0, 1.0, 101)
+
+
+def _frame_strain(eng: Engine, ds: xr.Dataset, k: int) -> np.ndarray:
+    """Every element's mean Hencky strain ln U (n, 3, 3) at field frame ``k``."""
+    x = eng.X + ds.displacement.values[k]
+    return hencky_strain(mean_deformation_gradient(x, eng.hexes, eng.B))
+
+
+def loading_mean_strain_rate(eng: Engine, ds: xr.Dataset) -> xr.Variable:
+    """Per element, the mean strain rate of the loading phase: the effective (von Mises) measure
+    of its Hencky strain increment from the impact's start to the pellet's maximum deformation
+    (the field frame nearest it), over the time from first contact to that frame -- the strain
+    of the maximum-deformation state over the time it took, as read off two output states.
+
+    Why: the paper's Fig. 12 counts the cord's "maximum mean strain rate"; this measure, not
+    the largest sampled rate (:func:`contact_strain_rate`), reproduces its fractions and their
+    fall from pellet I to III (docs/reproduction.md)."""
+    times = ds.field_time.values
+    t_contact = float(ds.time.values[0] - ds.time_from_contact.values[0])
+    t_peak = float(ds.time.values[np.argmax(ds.pellet_displacement.values)])
+    k = int(np.argmin(np.abs(times - t_peak)))
+    if not times[k] > t_contact:
+        raise ValueError(f"impact: the field frame nearest the maximum deformation "
+                         f"({1e3 * times[k]:.3g} ms) is not after first contact; reduce "
+                         "field_interval_us")
+    dE = _frame_strain(eng, ds, k) - _frame_strain(eng, ds, 0)
+    return xr.Variable(("element",), effective_rate(dE, times[k] - t_contact), {
+        "units": "1/s", "frame_time_s": float(times[k]),
+        "loading_time_s": float(times[k] - t_contact),
+        "long_name": "mean effective strain rate of the loading phase: the mean Hencky strain "
+        "increment at the maximum deformation over the time from first contact"})
 
 
 def contact_strain_rate(eng: Engine, ds: xr.Dataset, settings: ImpactSettings) -> xr.Variable:
@@ -555,18 +616,13 @@ def contact_strain_rate(eng: Engine, ds: xr.Dataset, settings: ImpactSettings) -
     t_sep = ds.time.values[sep] if sep is not None else np.inf
     last = min(int(np.searchsorted(times, t_sep - 1e-12 * times[-1])), len(times) - 1)
     stride = round(settings.strain_rate_interval / settings.field_interval)
-    u = ds.displacement.values
-
-    def strain(k):
-        return hencky_strain(mean_deformation_gradient(eng.X + u[k], eng.hexes, eng.B))
-
     frames = list(range(0, last + 1, stride))
     if frames[-1] != last:  # the separation falls inside an interval: end it at that frame
         frames.append(last)
     rate = np.zeros(eng.hexes.shape[0])
-    previous = strain(0)
+    previous = _frame_strain(eng, ds, 0)
     for i, j in zip(frames[:-1], frames[1:]):
-        current = strain(j)
+        current = _frame_strain(eng, ds, j)
         np.maximum(rate, effective_rate(current - previous, times[j] - times[i]), out=rate)
         previous = current
     return xr.Variable(("element",), rate, {
@@ -583,29 +639,38 @@ def fraction_variables(mesh, ds: xr.Dataset, pellet: Pellet,
     a, b = mesh.meta["semi_axis_x"], mesh.meta["semi_axis_y"]
     cord_diameter = 2.0 * math.sqrt(a * b)  # equal-area circle of the elliptical cord
     cord = mesh.part == mesh.part_names.index("cord")
-    vf = metrics.volume_fractions(ds.max_contact_strain_rate.values,
-                                  ds.max_contact_principal_strain.values,
-                                  ds.element_volume.values,
+    volume = ds.element_volume.values
+    interval_us = 1e6 * settings.strain_rate_interval
+    rates = {"loading_mean": (ds.loading_mean_strain_rate.values, "mean strain rate of the "
+                              "loading phase (loading_mean_strain_rate)"),
+             "sampled_max": (ds.max_contact_strain_rate.values, "largest strain rate over the "
+                             f"contact, sampled over {interval_us:.4g} us "
+                             "(max_contact_strain_rate)")}
+    vf = metrics.volume_fractions(rates[settings.rate_measure][0],
+                                  ds.max_contact_principal_strain.values, volume,
                                   mesh.part, mesh.part_names, cz, settings.rate_threshold,
                                   2.0 * pellet.radius, cord_diameter, RATE_GRID, STRAIN_GRID)
-    interval_us = 1e6 * settings.strain_rate_interval
-    out = {"cord_rate_fraction": xr.Variable(("rate_threshold",), vf.cord_rate.fraction, {
-        "units": "1", "long_name": "cord volume fraction with maximum mean strain rate over the "
-        f"contact (sampled over {interval_us:.4g} us: max_contact_strain_rate) >= threshold "
-        "(Fig. 12)"})}
-    attrs = {"cord_fraction_above_rate_threshold": vf.cord_fraction_above_rate,
-             "strain_rate_interval_s": settings.strain_rate_interval,
-             "rate_window_end_s": ds.max_contact_strain_rate.attrs["window_end_s"],
-             # whole-record maxima, for comparison only (not the paper's quantity): the sampled
-             # rate and the per-cycle instantaneous one
-             "cord_fraction_above_rate_threshold_whole_run": fraction_at_or_above(
-                 ds.max_sampled_strain_rate.values, ds.element_volume.values,
-                 settings.rate_threshold, mask=cord),
-             "cord_fraction_above_rate_threshold_instantaneous": fraction_at_or_above(
-                 ds.max_effective_strain_rate.values, ds.element_volume.values,
-                 settings.rate_threshold, mask=cord),
-             "impact_zone_half_length_m": pellet.radius + cord_diameter,
-             "cord_diameter_equal_area_m": cord_diameter}
+    out, attrs = {}, {}
+    for measure, (rate, what) in rates.items():
+        suffix = "" if measure == settings.rate_measure else f"_{measure}"
+        out[f"cord_rate_fraction{suffix}"] = xr.Variable(
+            ("rate_threshold",), cumulative_distribution(rate, volume, RATE_GRID, cord).fraction,
+            {"units": "1", "rate_measure": measure,
+             "long_name": f"cord volume fraction with {what} >= threshold (Fig. 12)"})
+        attrs[f"cord_fraction_above_rate_threshold{suffix}"] = fraction_at_or_above(
+            rate, volume, settings.rate_threshold, mask=cord)
+    attrs |= {"rate_measure": settings.rate_measure,
+              "strain_rate_interval_s": settings.strain_rate_interval,
+              "rate_window_end_s": ds.max_contact_strain_rate.attrs["window_end_s"],
+              # whole-record maxima, for comparison only (not the paper's quantity): the
+              # sampled rate and the per-cycle instantaneous one
+              "cord_fraction_above_rate_threshold_whole_run": fraction_at_or_above(
+                  ds.max_sampled_strain_rate.values, volume, settings.rate_threshold, mask=cord),
+              "cord_fraction_above_rate_threshold_instantaneous": fraction_at_or_above(
+                  ds.max_effective_strain_rate.values, volume, settings.rate_threshold,
+                  mask=cord),
+              "impact_zone_half_length_m": pellet.radius + cord_diameter,
+              "cord_diameter_equal_area_m": cord_diameter}
     if vf.pia_strain is not None:
         out["pia_strain_fraction"] = xr.Variable(("strain_threshold",), vf.pia_strain.fraction, {
             "units": "1", "long_name": "pia volume fraction in the impact zone with max "
@@ -651,10 +716,11 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
     updates = eng.element_updates - updates0
     factor = full_model_factor(mesh)
     ds = ds.assign(trajectory(ds, settings.sample_rate, contact_y, factor))
-    ds = ds.assign(midspan_history(mesh, ds))
+    ds = ds.assign(midspan_history(mesh, ds, settings.compression_reference))
     mass = pellet.mass * model_fraction(mesh)
     ds = ds.assign(system_energy_error=system_energy_error(ds, mass, settings.gravity),
                    max_contact_strain_rate=contact_strain_rate(eng, ds, settings),
+                   loading_mean_strain_rate=loading_mean_strain_rate(eng, ds),
                    max_contact_principal_strain=in_contact.variable())
     fvars, fattrs = fraction_variables(mesh, ds, pellet, settings)
     ds = ds.assign(fvars).assign_coords(
@@ -676,7 +742,10 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
         "relax_cycles": relaxed.cycles, "relax_residual": relaxed.residual,
         "prestretch_axial_force_N": force,
         "max_deformation_m": float(np.max(ds.pellet_displacement.values)),
+        "compression_reference": settings.compression_reference,
         "max_transverse_compression": float(ds.transverse_compression.max()),
+        **{f"max_{name}": float(ds[name].max()) for name in ds.data_vars
+           if name.startswith("transverse_compression_")},
         "max_area_reduction_cord": float(ds.area_reduction.sel(part="cord").max()),
         "max_area_reduction_total": float(ds.area_reduction_total.max()),
         "peak_contact_force_N": peak_force,
@@ -731,9 +800,12 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
 
 
 #: attributes of a run dataset summarised per run (results/tables/impact_runs.csv)
-SUMMARY_ATTRS = ("max_deformation_m", "max_transverse_compression", "max_area_reduction_cord",
-                 "max_area_reduction_total", "cord_fraction_above_rate_threshold",
-                 "rate_window_end_s", "cord_fraction_above_rate_threshold_whole_run",
+SUMMARY_ATTRS = ("max_deformation_m", "compression_reference", "max_transverse_compression",
+                 "max_transverse_compression_relaxed", "max_transverse_compression_nominal",
+                 "max_area_reduction_cord", "max_area_reduction_total", "rate_measure",
+                 "cord_fraction_above_rate_threshold",
+                 "cord_fraction_above_rate_threshold_sampled_max",
+                 "cord_fraction_above_rate_threshold_loading_mean", "rate_window_end_s", "cord_fraction_above_rate_threshold_whole_run",
                  "cord_fraction_above_rate_threshold_instantaneous", "strain_rate_interval_s",
                  "pia_fraction_strain_ge_0.20", "pia_fraction_strain_ge_0.28",
                  "pia_fraction_strain_ge_0.48", "peak_contact_force_N",

@@ -66,11 +66,13 @@ def transverse_thickness(x: np.ndarray, nodes: np.ndarray) -> float:
     return float(y.max() - y.min())
 
 
-def transverse_compression(h, h0: float) -> np.ndarray:
-    """1 - h / h0: the share of the initial thickness ``h0`` (> 0) the section has lost."""
-    if not h0 > 0:
-        raise ValueError(f"h0 = {h0!r}: must be > 0 m")
-    return 1.0 - np.asarray(h, dtype=float) / h0
+def transverse_compression(h, h0: float, depth: float | None = None) -> np.ndarray:
+    """(h0 - h) / depth: the thickness lost since ``h0`` as a share of ``depth`` (> 0; the
+    initial thickness ``h0`` itself by default, 1 - h / h0)."""
+    depth = h0 if depth is None else depth
+    if not depth > 0:
+        raise ValueError(f"depth = {depth!r}: must be > 0 m")
+    return (h0 - np.asarray(h, dtype=float)) / depth
 
 
 def element_centroids(nodes: np.ndarray, hexes: np.ndarray) -> np.ndarray:
