@@ -68,8 +68,8 @@ def subschema(schema: Mapping[str, Any], config: Any, path: tuple) -> Mapping[st
     node, value = _deref(schema, schema), config
     for part in path:
         if "if" in node:
-            taken = "then" if jsonschema.Draft202012Validator(node["if"]).is_valid(value) else "else"
-            branch = _deref(schema, node.get(taken))
+            holds = jsonschema.Draft202012Validator(node["if"]).is_valid(value)
+            branch = _deref(schema, node.get("then" if holds else "else"))
             node = {**node, "properties": {**node.get("properties", {}),
                                            **branch.get("properties", {})}}
         child = (node.get("items") if isinstance(part, int)
