@@ -174,6 +174,9 @@ figures:
                        pia_share_definition]
       Densities: [cord_density, pia_density]
       Linear elastic pia: [pia_elastic_nu]
+      Impact numbers (docs/reproduction.md): [impact_velocity_source,
+                                              impact_compression_definition,
+                                              impact_strain_rate_definition]
 
 # Indentation validation case (Fradet 2016; cordsim.scenarios.indentation).
 indentation:                 # Fradet et al. (2016), paper "Transverse Indentation ..." and Fig. 6
