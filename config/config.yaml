@@ -229,8 +229,8 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
       indentation_mesh: indentation_h0.7_t0.13_quarter  # channel (not the virtual meshes)
     seed: 20261212
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
-    anisotropic: false       # per-dimension scales chosen by leave-one-out (docs/gap.md,
-                             # "A sixth run": measured, not the default)
+    anisotropic: false       # per-dimension scales chosen by leave-one-out (measured, not
+                             # the default: docs/notes/2026-12-gap-runs.md, "A sixth run")
     grid_step_ms: 0.05       # the emulated trajectory's time step (20 kHz > 4,500 Hz samples)
     impact_window_ms: 24.0   # trajectory kept from first contact (impact end_time_ms 25)
     compression_step: 0.01   # the emulated indentation curve's step
@@ -249,16 +249,18 @@ gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
     split_compression: 0.6   # indentation phases below / above (paper: diverges above 60%)
     gap_threshold: 0.005     # relative RMS gap below which the cause is `none`: with the
                              # discretisation mode the mid-size suite's null cases miss by
-                             # 0.27-0.55% (docs/gap.md, "A fifth run")
+                             # 0.27-0.55% (docs/notes/2026-12-gap-runs.md, "A fifth run")
     noise_multiple: 2.0      # ... or this x the data's own noise floor, where larger (the 12
-                             # null cases: 0.75-1.73 x theirs; docs/gap.md, "An eighth run")
+                             # null cases: 0.75-1.73 x theirs;
+                             # docs/notes/2026-12-gap-runs.md, "An eighth run")
     bic_margin: 10.0         # delta BIC a candidate needs ("very strong", Kass & Raftery 1995)
     residual_fraction: 0.35  # share of the calibration gap the winner may leave
     emulator_margin: 1.0     # the winner removes more of the gap than this x its emulator's
                              # leave-one-out error (0: off)
-    pair_margin: 0.0         # delta BIC a pair needs over its best member (0: off; docs/gap.md)
+    pair_margin: 0.0         # delta BIC a pair needs over its best member (0: off)
     gap_decision: pooled     # pooled: the gap of all channels decides; per_channel: each
-                             # channel against its own threshold (docs/gap.md, "A tenth run")
+                             # channel against its own threshold
+                             # (docs/notes/2026-12-gap-runs.md, "A tenth run")
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0

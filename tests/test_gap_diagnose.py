@@ -265,7 +265,7 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     unloading, so the baseline's mode removes it only in part) and a held-out gap below 1%.
     That value leans on the isotropic emulator's own error, 9% of the peak at the point it
     fits: with anisotropic emulators (0.4% there) the softening comes out 0.295, the stretched
-    mesh error being a shape no parameter holds (docs/gap.md, "A sixth run")."""
+    mesh error being a shape no parameter holds (docs/notes/2026-12-gap-runs.md, "A sixth run")."""
     coarse, fine = 0.06, 0.06 * 4 / 9
 
     def runs(effect, error, n, seed, design):
