@@ -234,6 +234,33 @@ def _cmd_check_data(args: argparse.Namespace) -> int:
     return 2 if any(problem for _, problem in results) else 0
 
 
+def _add_export_k(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mesh", metavar="MESH", help="impact mesh (.npz, built by the workflow in "
+                   "results/meshes/, e.g. impact_h0.8_t0.13_quarter.npz)")
+    p.add_argument("--pellet", required=True, help="pellet name of impact.pellets (I, II, III)")
+    p.add_argument("--out", required=True, help="deck file to write (.k)")
+    _add_config(p)
+
+
+def _cmd_export_k(args: argparse.Namespace) -> int:
+    from cordsim.gap import pipeline
+    from cordsim.mesh import load
+    from cordsim.paper import load_table
+    from cordsim.scenarios.deck import ImpactCase, write_deck
+    from cordsim.scenarios.impact import plan
+    cfg = pipeline.load_config(args.config)
+    reading = cfg["materials"]["cord"]["viscoelastic"]["reading"]
+    runs = plan(cfg["impact"], cfg["materials"], load_table("velocities"))
+    run = runs.get(f"{args.pellet}_{reading}")
+    if run is None:
+        raise ValueError(f"--pellet {args.pellet!r}: allowed: "
+                         f"{', '.join(p['name'] for p in cfg['impact']['pellets'])}")
+    write_deck(load(args.mesh), run["materials"], ImpactCase.from_config(run["section"],
+                                                                        args.pellet), args.out)
+    print(args.out)
+    return 0
+
+
 def _add_virtual(p: argparse.ArgumentParser) -> None:
     p.add_argument("--effect", action="append", required=True, metavar="NAME",
                    help="hidden effect (none, a candidate or an outside one; twice for two)")
@@ -328,9 +355,19 @@ COMMANDS: dict[str, Command] = {
         "examples/README.md says how to build a small one) and the configuration it was built\n"
         "with.",
         "snakemake -j2 --configfile config/smoke.yaml -- gap_emulator_check   # demo library\n"
-        "cordsim diagnose examples/diagnose --out results/gap/example \\\n"
+        "cordsim diagnose examples/diagnose/experiment --out results/gap/example \\\n"
         "    --config config/config.yaml config/smoke.yaml",
         _add_diagnose, _cmd_diagnose),
+    "export-k": Command(
+        "write an LS-DYNA keyword deck of an impact validation run",
+        "Write the impact validation case of one pellet as a runnable LS-DYNA deck (mm, ms, kg,\n"
+        "kN, GPa): the mesh, MAT_077_O materials with the cord's Prony cards, symmetry planes,\n"
+        "the pre-stretch and its dynamic relaxation, the rigid support and pellet in contact,\n"
+        "the pellet's speed, controls and output (cordsim.scenarios.deck), from the\n"
+        "configuration's impact section and materials in the default QLV reading.",
+        "cordsim export-k results/meshes/impact_h0.8_t0.13_quarter.npz --pellet I \\\n"
+        "    --out results/lsdyna/impact_I.k",
+        _add_export_k, _cmd_export_k),
     "check-data": Command(
         "check an experiment folder's curves against the schema and the cases' magnitudes",
         "Validate every impact/*.csv and indentation/*.csv of an experiment folder as `cordsim\n"

@@ -22,10 +22,14 @@ IMP_FIGURES = ["fig7", "fig8", "fig9", "fig12", "fig13"]
 IMP_ALL_NC = [f"results/impact/{run}.nc" for run in sorted(IMP_PLAN)]
 IMP_DEFAULT_NC = [f"results/impact/{run}.nc" for run in IMP_DEFAULT_RUNS]
 
+# the LS-DYNA deck of each validation run in the default reading, by pellet
+IMP_DECKS = {IMP_PLAN[run]["pellet"]: run for run in IMP_DEFAULT_RUNS}
+
 STAGE_TARGETS.extend([
     "results/tables/impact_runs.csv",
     "results/tables/qlv_reading.csv",
     *[f"results/figures/{fig}{ext}" for fig in IMP_FIGURES for ext in (".png", ".pdf")],
+    *[f"results/lsdyna/impact_{pellet}.k" for pellet in sorted(IMP_DECKS)],
 ])
 REPRODUCTION_PARTS.append("results/tables/reproduction/impact.csv")
 
@@ -94,6 +98,29 @@ rule impact_run:
         "../envs/cordsim.yaml"
     script:
         "../scripts/impact_run.py"
+
+
+rule lsdyna_deck:
+    input:
+        mesh=lambda w: f"results/meshes/{IMP_RUNS[IMP_DECKS[w.pellet]]['mesh']}.npz",
+    output:
+        "results/lsdyna/impact_{pellet}.k",
+    params:
+        pellet=lambda w: w.pellet,
+        run=lambda w: IMP_DECKS[w.pellet],
+        section=lambda w: IMP_RUNS[IMP_DECKS[w.pellet]]["section"],
+        materials=lambda w: IMP_RUNS[IMP_DECKS[w.pellet]]["materials"],
+    wildcard_constraints:
+        pellet="|".join(sorted(IMP_DECKS)),
+    log:
+        "results/logs/impact/lsdyna_{pellet}.log",
+    benchmark:
+        "results/benchmarks/impact/lsdyna_{pellet}.tsv"
+    threads: 1
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/lsdyna_deck.py"
 
 
 rule impact_runs_table:
