@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -147,3 +148,13 @@ def test_unreadable_file_names_the_file(root, content, message):
     path.write_bytes(content)
     with pytest.raises(ex.ExperimentalDataError, match=rf"^{path}: {message}"):
         ex.read_curve(path, "impact", root)
+
+
+def test_the_diagnosis_reads_no_hidden_file(tmp_path):
+    """A killed atomic write's ``.<name>.XXXX.csv`` beside the curves is not a trial."""
+    from cordsim.gap.trials import read_experiment
+    example = Path(__file__).resolve().parents[1] / "examples" / "diagnose" / "experiment"
+    shutil.copytree(example, tmp_path / "exp")
+    first = sorted((tmp_path / "exp" / "impact").glob("*.csv"))[0]
+    (first.parent / f".{first.stem}.x1y2.csv").write_text("truncated")
+    assert len(read_experiment(tmp_path / "exp")) == len(read_experiment(example))

@@ -23,7 +23,7 @@ import pandas as pd
 from cordsim.analysis import split_phases
 from cordsim.experimental import read_curve
 from cordsim.gap.library import Case
-from cordsim.io import write_csv
+from cordsim.io import listed, write_csv
 
 log = logging.getLogger(__name__)
 
@@ -44,16 +44,17 @@ class Trial:
 
 
 def read_experiment(root: str | Path) -> list[Trial]:
-    """Every trial in ``root/impact`` and ``root/indentation`` (sorted by file name); a
-    directory without either raises, naming it."""
+    """Every trial in ``root/impact`` and ``root/indentation`` (sorted by file name; hidden
+    files, such as a killed write's temporary, skipped); a directory without either raises,
+    naming it."""
     root = Path(root)
     out = []
-    for path in sorted((root / "impact").glob("*.csv")):
+    for path in listed(root / "impact", "*.csv"):
         df = read_curve(path, "impact")
         out.append(Trial(Case("impact", str(df.pellet.iloc[0])), str(int(df.trial.iloc[0])),
                          df.time.to_numpy(float), df.displacement.to_numpy(float),
                          str(df.source.iloc[0])))
-    for path in sorted((root / "indentation").glob("*.csv")):
+    for path in listed(root / "indentation", "*.csv"):
         df = read_curve(path, "indentation")
         out.append(Trial(Case("indentation", f"{float(df.compression_rate.iloc[0]):g}"),
                          path.stem, df.transverse_compression.to_numpy(float),
