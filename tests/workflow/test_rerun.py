@@ -29,7 +29,7 @@ def test_complete_smoke_run_is_up_to_date(smoke_dir):
 # both QLV readings for impact); the report and the reproduction table sit above everything.
 REPORT = {"reproduction_table": 1, "report": 1, "all": 1}
 IMPACT = {"impact_run": 2, "impact_figure": 5, "impact_qlv_reading": 1, "impact_reproduction": 1,
-          "impact_runs_table": 1}
+          "impact_runs_table": 1, "lsdyna_deck": 1}
 INDENTATION = {"indentation_run": 2, "fig6": 1, "indentation_convergence": 1,
                "indentation_mass_scaling": 1, "indentation_reproduction": 1,
                "indentation_runs_table": 1}
@@ -131,6 +131,9 @@ def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, chang
     ("scenarios/indentation.py", {**INDENTATION, **GAP, **REPORT}),
     # a diagnosis module: no job (analysis rules follow their scripts; docs/gap.md)
     ("gap/where.py", {}),
+    # a plotting module: exactly the figures it draws, and the report that shows them
+    ("plots/impact.py", {"impact_figure": 5, "report": 1, "all": 1}),
+    ("plots/studies.py", {"study_figure": 3, "report": 1, "all": 1}),
     # the compiled code: the warm-up and every simulation
     ("solver/hex8.py", None),
 ])

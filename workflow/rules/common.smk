@@ -33,6 +33,10 @@ INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
 GAP_HASH = source_hash(*_SOLVER, "scenarios", "analysis", "gap/effects.py", "gap/space.py",
                        "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
 JIT_HASH = source_hash(*JIT_SOURCES)
+# a figure rule's param: the hash of the plotting module that draws it, so an edit there redraws
+# exactly its figures (and no simulation)
+PLOT_HASH = {name: source_hash(f"plots/{name}.py")
+             for name in ("setup", "materials", "indentation", "impact", "studies")}
 
 # Numba's on-disk cache: importing cordsim points it at .numba_cache/<JIT_HASH>.
 

@@ -90,6 +90,7 @@ rule fig1:
     params:
         indenter_face_area_mm2=INDENTATION_CFG["model"]["face_area_mm2"],
         indenter_height_mm=INDENTATION_CFG["model"]["indenter_length_mm"],
+        plot_source=PLOT_HASH["setup"],
     log:
         "results/logs/figures/fig1.log",
     benchmark:
@@ -111,6 +112,7 @@ rule fig2:
         pellet_face_areas_mm2=[p["face_area_mm2"] for p in IMPACT_CFG["pellets"]],
         pellet_mass_g=IMPACT_CFG["pellet_mass_g"],
         pellet_height_mm=IMPACT_CFG["pellet_length_mm"],
+        plot_source=PLOT_HASH["setup"],
     log:
         "results/logs/figures/fig2.log",
     benchmark:

@@ -193,6 +193,7 @@ rule impact_figure:
         runs=IMP_DEFAULT_RUNS,
         reading=IMP_DEFAULT_READING,
         rate_threshold_per_s=IMP["rate_threshold_per_s"],
+        plot_source=PLOT_HASH["impact"],
     wildcard_constraints:
         fig="|".join(IMP_FIGURES),
     log:

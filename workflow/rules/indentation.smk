@@ -117,6 +117,7 @@ rule fig6:
     params:
         run_keys=IND_MAIN_KEYS,
         default_reading=IND_DEFAULT_READING,
+        plot_source=PLOT_HASH["indentation"],
     log:
         "results/logs/indentation/fig6.log",
     benchmark:

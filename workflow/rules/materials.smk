@@ -204,6 +204,7 @@ rule fig4:
     params:
         readings=SE["readings"],
         default_reading=config["materials"]["cord"]["viscoelastic"]["reading"],
+        plot_source=PLOT_HASH["materials"],
     log:
         "results/logs/materials/fig4.log",
     benchmark:
@@ -224,6 +225,8 @@ rule fig5:
         model="results/fits/pia_model.nc",
     output:
         multiext("results/figures/fig5", ".png", ".pdf"),
+    params:
+        plot_source=PLOT_HASH["materials"],
     log:
         "results/logs/materials/fig5.log",
     benchmark:

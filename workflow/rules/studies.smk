@@ -93,6 +93,7 @@ rule study_figure:
         members=lambda w: STUDY.members[STUDY_FIGURES[w.fig]],
         pia=lambda w: {run: STUDY.pia[run] for run in STUDY.run_names(STUDY_FIGURES[w.fig])},
         reading=STUDY_READING,
+        plot_source=PLOT_HASH["studies"],
     wildcard_constraints:
         fig="|".join(STUDY_FIGURES),
     log:
