@@ -158,3 +158,18 @@ def test_the_diagnosis_reads_no_hidden_file(tmp_path):
     first = sorted((tmp_path / "exp" / "impact").glob("*.csv"))[0]
     (first.parent / f".{first.stem}.x1y2.csv").write_text("truncated")
     assert len(read_experiment(tmp_path / "exp")) == len(read_experiment(example))
+
+
+def test_a_dense_impact_trace_is_resampled_to_the_experiments_rate(caplog):
+    """A 1 MHz export of a 6 ms trajectory (6,001 rows) becomes the 4,500 Hz record the fits
+    need (28 samples), the values interpolated, and the log says so; a 4,500 Hz one is kept."""
+    from cordsim.gap.trials import resampled
+    t = np.linspace(0.0, 6e-3, 6001)
+    d = 5e-3 * np.sin(np.pi * t / 6e-3)
+    with caplog.at_level("WARNING"):
+        ts, ds = resampled(Path("trial.csv"), t, d)
+    assert len(ts) == 28 and ts[1] - ts[0] == pytest.approx(1 / 4500)
+    np.testing.assert_allclose(ds, 5e-3 * np.sin(np.pi * ts / 6e-3), atol=1e-9)
+    assert "trial.csv: 6001 rows" in caplog.text and "4500 Hz" in caplog.text
+    kept = np.arange(28) / 4500
+    assert resampled(Path("t.csv"), kept, kept)[0] is kept

@@ -43,17 +43,34 @@ class Trial:
         return f"{self.case.key}#{self.trial}"
 
 
+#: the experiment's sampling rate (Persson 2009: 4,500 Hz); a denser impact trace is resampled
+#: to it, since the fits interpolate every sample and a digitiser's export adds nothing above it
+IMPACT_SAMPLE_RATE_HZ = 4500.0
+
+
+def resampled(path: Path, t: np.ndarray, d: np.ndarray, rate: float = IMPACT_SAMPLE_RATE_HZ
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, d)`` on a ``rate`` grid from its first time when the trace is over twice as dense
+    (a warning names the file and both row counts); as given otherwise."""
+    if len(t) < 2 or (t[-1] - t[0]) * rate * 2 >= len(t):
+        return t, d
+    grid = t[0] + np.arange(int((t[-1] - t[0]) * rate) + 1) / rate
+    log.warning("%s: %d rows at %.3g Hz resampled to %d at the experiment's %g Hz", path, len(t),
+                (len(t) - 1) / (t[-1] - t[0]), len(grid), rate)
+    return grid, np.interp(grid, t, d)
+
+
 def read_experiment(root: str | Path) -> list[Trial]:
     """Every trial in ``root/impact`` and ``root/indentation`` (sorted by file name; hidden
-    files, such as a killed write's temporary, skipped); a directory without either raises,
-    naming it."""
+    files, such as a killed write's temporary, skipped; an impact trace denser than twice the
+    experiment's rate :func:`resampled`); a directory without either raises, naming it."""
     root = Path(root)
     out = []
     for path in listed(root / "impact", "*.csv"):
         df = read_curve(path, "impact")
+        t, d = resampled(path, df.time.to_numpy(float), df.displacement.to_numpy(float))
         out.append(Trial(Case("impact", str(df.pellet.iloc[0])), str(int(df.trial.iloc[0])),
-                         df.time.to_numpy(float), df.displacement.to_numpy(float),
-                         str(df.source.iloc[0])))
+                         t, d, str(df.source.iloc[0])))
     for path in listed(root / "indentation", "*.csv"):
         df = read_curve(path, "indentation")
         out.append(Trial(Case("indentation", f"{float(df.compression_rate.iloc[0]):g}"),
