@@ -81,6 +81,32 @@ def test_typo_key_is_rejected_with_allowed_keys(config):
     assert "materials.pia: missing required key ('alpha' is a required property)" in text
 
 
+def test_a_nested_value_given_with_snakemake_config_says_to_use_an_overlay(config):
+    """``--config 'impact={velocity_m_s: 4.5}'`` reaches the workflow as the string
+    ``impact = '{velocity_m_s: 4.5}'``, replacing the whole section: one line says what to do."""
+    bad = dict(config, impact="{velocity_m_s: 4.5}")
+    with pytest.raises(ConfigError) as err:
+        validate_config(bad, SCHEMA)
+    line = str(err.value).splitlines()[1].strip()
+    assert line.startswith("impact = '{velocity_m_s: 4.5}': must be a mapping")
+    assert "--configfile" in line
+
+
+def test_nested_command_line_values_get_their_yaml_types(config):
+    """Snakemake hands ``--config 'impact={velocity_m_s: 4.2, formulation: full}'`` over as
+    strings: typed, they validate, and the rest of the section is kept."""
+    from cordsim.config import type_command_line_values
+    cfg = copy.deepcopy(config)
+    cfg["impact"].update(velocity_m_s="4.2", formulation="full")
+    type_command_line_values(cfg, {"impact": {"velocity_m_s": "4.2", "formulation": "full"},
+                                   "materials": {"cord": {"viscoelastic": {"reading":
+                                                                           "normalized"}}}})
+    assert cfg["impact"]["velocity_m_s"] == 4.2 and cfg["impact"]["formulation"] == "full"
+    assert cfg["materials"]["cord"]["viscoelastic"]["reading"] == "normalized"
+    assert cfg["impact"]["pellets"] == config["impact"]["pellets"]
+    validate_config(cfg, SCHEMA)
+
+
 def test_unknown_top_level_section_is_rejected(config):
     bad = dict(config, materails={})
     with pytest.raises(ConfigError, match=r"materails: unknown key"):

@@ -11,7 +11,7 @@ entry.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, MutableMapping
 from pathlib import Path
 from typing import Any
 
@@ -43,6 +43,23 @@ def validate_config(config: Mapping[str, Any], schema: Mapping[str, Any] | str |
                      + (f" {allowed}" if allowed else ""))
     if lines:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+
+
+def type_command_line_values(config: MutableMapping[str, Any],
+                             overrides: Mapping[str, Any]) -> None:
+    """Give the nested values of Snakemake's ``--config`` their YAML types in ``config``:
+    Snakemake types a top-level ``key=4.5`` but leaves the values inside
+    ``impact={velocity_m_s: 4.5}`` as strings (``'4.5'``), which the schema would refuse.
+    ``overrides``: the ``--config`` mapping (``workflow.config_settings.config``)."""
+    for key, value in overrides.items():
+        target = config.get(key)
+        if not (isinstance(value, Mapping) and isinstance(target, MutableMapping)):
+            continue
+        for k, v in value.items():
+            if isinstance(v, Mapping):
+                type_command_line_values(target, {k: v})
+            elif isinstance(v, str):
+                target[k] = yaml.safe_load(v)
 
 
 def _non_finite(value: Any) -> bool:
@@ -119,6 +136,10 @@ def describe(err: jsonschema.ValidationError) -> str:
         return f"{where} = {value!r}: must be one of {', '.join(map(repr, s['enum']))}"
     if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
         return f"{where} = {value!r}: must be {range_text(s)}"
+    if v == "type" and s.get("type") == "object" and isinstance(value, str):
+        return (f"{where} = {value!r}: must be a mapping; Snakemake's --config sets a key to a "
+                "string and replaces what is below it: put nested values in an overlay file "
+                "and pass it with --configfile")
     if v == "type":
         return f"{where} = {value!r}: must be of type {s['type']}"
     if v in ("minItems", "maxItems"):

@@ -1,11 +1,13 @@
 # Shared by every stage: configuration validation, the simulation source hash, target lists.
 
 from cordsim import JIT_SOURCES, source_hash
-from cordsim.config import validate_config
+from cordsim.config import type_command_line_values, validate_config
 from cordsim.config_rules import check_consistency
 
 # Fail before any job starts, with one line per offending key (key, value, allowed range), then
-# one per broken cross-field rule (sums, orders, references to pellets, cases and meshes).
+# one per broken cross-field rule (sums, orders, references to pellets, cases and meshes); the
+# nested values of --config 'impact={velocity_m_s: 4.2}' typed first (Snakemake leaves strings).
+type_command_line_values(config, workflow.config_settings.config)
 validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
 check_consistency(config)
 
