@@ -32,6 +32,7 @@ from cordsim.solver.engine import Engine
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.model import RunSettings
 from cordsim.solver.progress import Progress
+from cordsim.solver.rigid import FreeBody
 from cordsim.solver.strain_rate import SampledStrainRate
 
 
@@ -87,7 +88,11 @@ class _Recorder:
         if self.e0 is None:
             self.e0 = total
         balance = total - self.e0
-        self.e_max = max(self.e_max, e["kinetic"], float(np.sum(e["internal"])), abs(e["external"]))
+        # the energy scale: the body's energies and the free rigid bodies' kinetic energy, which
+        # contact hands over to it (a pellet's energy at impact, before the body holds any)
+        bodies = sum(b.kinetic_energy for b in eng.bodies if isinstance(b, FreeBody))
+        self.e_max = max(self.e_max, e["kinetic"], float(np.sum(e["internal"])), abs(e["external"]),
+                         bodies)
         if self.e_max > 0 and abs(balance) > self.settings.energy_tolerance * self.e_max:
             raise SimulationError(f"energy balance error {balance:.4g} J exceeds "
                                   f"{self.settings.energy_tolerance:g} x max energy "

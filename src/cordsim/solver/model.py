@@ -86,7 +86,8 @@ def ramp(total: float, duration: float) -> Callable[[float], float]:
 class RunSettings:
     """Dynamic-stage controls (SI): end time (absolute: a stage may continue a run), history
     interval, field output times; ``energy_tolerance`` is the largest |balance error| / max
-    energy before the run stops. (Model controls -- step safety, bulk viscosity, mass scaling
+    energy before the run stops (the max over the run of the body's kinetic and internal
+    energies, the external work and the free rigid bodies' kinetic energy). (Model controls -- step safety, bulk viscosity, mass scaling
     target, gravity -- are :class:`cordsim.solver.engine.Engine` arguments.)"""
 
     end_time: float
