@@ -29,6 +29,7 @@ from cordsim.analysis import gci, grid_size
 from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
 from cordsim.paper import reported_as_printed as printed
 from cordsim.reproduction import row
+from cordsim.scenarios.common import sorted_keys
 from cordsim.scenarios.impact import sampled_contact_end
 
 #: the studies of the ``studies:`` config section
@@ -133,31 +134,20 @@ def _variant(spec: Mapping[str, Any], meshes: Mapping[str, Mapping[str, Any]],
              section: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """``spec`` with another mesh, pellet velocity, pia material or ``impact:`` section values
     (``section``); a mesh without pia gets no pia material (so a pia value change cannot rerun
-    it). Mappings come back with sorted keys:
-    Snakemake compares params in key order, and a config overlay reorders the keys it touches,
-    so an unsorted variant would rerun after an overlay that changes none of its values."""
+    it). Mappings come back with sorted keys (:func:`~cordsim.scenarios.common.sorted_keys`)."""
     section = {**spec["section"], **(section or {}),
                **({} if velocity is None else {"velocity_m_s": velocity})}
     materials = {**spec["materials"], **({} if pia is None else {"pia": dict(pia)})}
     if meshes[mesh or spec["mesh"]]["pia_thickness_mm"] == 0:
         materials = {k: v for k, v in materials.items() if k != "pia"}
-    return {**spec, "mesh": mesh or spec["mesh"], "section": _sorted(section),
-            "materials": _sorted(materials)}
+    return {**spec, "mesh": mesh or spec["mesh"], "section": sorted_keys(section),
+            "materials": sorted_keys(materials)}
 
 
 def _key(spec: Mapping[str, Any]) -> str:
     """A spec's identity: what the run computes (its mesh, pellet section and materials)."""
-    return repr(_sorted({k: spec[k] for k in ("mesh", "pellet", "reading", "section",
+    return repr(sorted_keys({k: spec[k] for k in ("mesh", "pellet", "reading", "section",
                                               "materials")}))
-
-
-def _sorted(value: Any) -> Any:
-    """``value`` with every mapping inside it rebuilt in sorted key order."""
-    if isinstance(value, Mapping):
-        return {k: _sorted(value[k]) for k in sorted(value)}
-    if isinstance(value, (list, tuple)):
-        return [_sorted(v) for v in value]
-    return value
 
 
 #: cost model of one impact run (cluster resources): the 0.8 mm quarter model has ~12,000

@@ -35,10 +35,12 @@ INDENTATION = {"indentation_run": 2, "fig6": 1, "indentation_convergence": 1,
                "indentation_runs_table": 1}
 # The studies' impact runs (smoke: pellet I in the default reading): the 3 meshes of the GCI
 # triplet (its impact overrides -- an end past the deformation peak, subcycling -- set even the
-# coarse member apart from the validation run), 3 velocities, pia 0.13 / 0.2 / 0.27 mm (their
-# end at separation sets even the 0.13 mm one apart from the validation run), the bare cord (0 mm:
-# no pia material) and the linear elastic pia: 11 runs; then their tables and figures
-STUDY_RUNS = {"mesh": 3, "velocity": 3, "pia_ogden": 3, "pia_bare": 1, "pia_linear": 1}
+# coarse member apart from the validation run), the minimum and maximum velocities, pia 0.13 /
+# 0.2 / 0.27 mm (their end at separation sets even the 0.13 mm one apart from the validation
+# run; it is also the velocity study's average member, both at the trials' average speed), the
+# bare cord (0 mm: no pia material) and the linear elastic pia: 10 runs; then their tables and
+# figures
+STUDY_RUNS = {"mesh": 3, "velocity": 2, "pia_ogden": 3, "pia_bare": 1, "pia_linear": 1}
 # Relaxed states (impact_relax): one per QLV reading for the validation runs, which the velocity
 # runs and the coarse convergence member share (they differ only after the relaxation), plus one
 # per other mesh or pia material
@@ -82,10 +84,16 @@ def runs(*groups, relax=True):
             {"impact_relax": 1, "impact_run": 1, "study_table": 1, "study_figure": 1,
              "study_reproduction": 1, **REPORT},
         ),
-        (  # the pellet velocity: the impact case and the studies at the reported velocity --
-            # never the velocity study (the paper's table gives its velocities) or Figs 3, 11,
-            # nor a relaxation (the pellet arrives after it)
+        (  # the nominal pellet velocity: only the gap stage, whose library and virtual
+            # experiments centre on it; the validation runs and the studies go at the trials'
+            # average speeds (impact.velocity_source: trial_average)
             {"impact": {"velocity_m_s": 4.0}},
+            {**GAP, **REPORT},
+        ),
+        (  # every pellet at the reported velocity instead: the impact case and the studies at
+            # it -- never the velocity study (the paper's table gives its velocities) or Figs 3,
+            # 11, nor a relaxation (the pellet arrives after it)
+            {"impact": {"velocity_source": "reported"}},
             {**IMPACT, **runs("mesh", "pia_ogden", "pia_bare", "pia_linear", relax=False),
              "study_richardson": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
              **GAP, **REPORT},
@@ -110,9 +118,10 @@ def runs(*groups, relax=True):
             {**{k: v for k, v in GAP.items() if k not in ("gap_library_run", "gap_virtual")},
              "report": 1, "all": 1},
         ),
-        (  # the indentation library's depth: no run of an impact-only suite, no job at all
+        (  # the indentation library's depth: no run of an impact-only suite, only the report,
+            # whose banner names the configuration files
             {"gap": {"library": {"final_compression": 0.8}}},
-            {},
+            {"report": 1, "all": 1},
         ),
         (  # the virtual data's noise: the fits, never a simulation
             {"fitting": {"virtual": {"noise_fraction": 0.03}}},

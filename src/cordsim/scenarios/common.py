@@ -9,7 +9,9 @@
 * :func:`y_extent`: lowest and highest y of the outer surface nodes, where the support and the
   impactor start (not the nominal semi-axis: area-preserving meshes push boundary nodes out by
   the chord sag, so a surface placed at the semi-axis would start inside the mesh);
-* :func:`fixed_support`: the rigid plane the specimen rests on, touching its lowest node.
+* :func:`fixed_support`: the rigid plane the specimen rests on, touching its lowest node;
+* :func:`sorted_keys`: a run's planned values with every mapping in key order, so the workflow
+  sees the same params whatever order a config overlay leaves the keys in.
 """
 
 from __future__ import annotations
@@ -75,3 +77,14 @@ def fixed_support(mesh) -> PrescribedBody:
     """Rigid plane y <= y_min under the specimen, touching its lowest outer node."""
     return PrescribedBody(Plane((0.0, 1.0, 0.0)), (0.0, y_extent(mesh)[0], 0.0),
                           lambda t: np.zeros(3))
+
+
+def sorted_keys(value: Any) -> Any:
+    """``value`` with every mapping inside it rebuilt in sorted key order: Snakemake compares
+    params in key order, and a config overlay reorders the keys it touches, so an unsorted run
+    spec would rerun after an overlay that changes none of its values."""
+    if isinstance(value, Mapping):
+        return {k: sorted_keys(value[k]) for k in sorted(value)}
+    if isinstance(value, (list, tuple)):
+        return [sorted_keys(v) for v in value]
+    return value

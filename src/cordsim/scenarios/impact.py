@@ -46,7 +46,8 @@ from cordsim.analysis import split_phases
 from cordsim.analysis.volume_fraction import cumulative_distribution, fraction_at_or_above
 from cordsim.mesh.spec import MeshSpec
 from cordsim.scenarios import metrics
-from cordsim.scenarios.common import build_parts, full_model_factor, model_fraction, symmetry_bcs
+from cordsim.scenarios.common import (build_parts, full_model_factor, model_fraction, sorted_keys,
+                                      symmetry_bcs)
 from cordsim.solver.contact import ContactPair
 from cordsim.solver.dynamics import run_dynamic
 from cordsim.solver.engine import Engine
@@ -782,7 +783,7 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
     """Run name ``<pellet>_<reading>`` (e.g. ``I_overstress``) -> what its rule passes as params:
     ``pellet``, ``reading``, ``section`` (the ``impact:`` section with this pellet only, its
     ``velocity_m_s`` this pellet's speed by :func:`pellet_velocities`) and ``materials`` (cord
-    and pia specs, the cord in this QLV reading)."""
+    and pia specs, the cord in this QLV reading), every mapping in key order."""
     speed = pellet_velocities(section, velocities)
     common = {k: v for k, v in section.items()
               if k not in ("pellets", "readings", "velocity_source")}
@@ -793,9 +794,9 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
             cord["viscoelastic"] = {**cord["viscoelastic"], "reading": reading}
             runs[f"{entry['name']}_{reading}"] = {
                 "pellet": entry["name"], "reading": reading,
-                "section": {**common, "velocity_m_s": speed[entry["name"]],
-                            "pellets": [dict(entry)]},
-                "materials": {"cord": cord, "pia": dict(materials["pia"])}}
+                "section": sorted_keys({**common, "velocity_m_s": speed[entry["name"]],
+                                        "pellets": [dict(entry)]}),
+                "materials": sorted_keys({"cord": cord, "pia": dict(materials["pia"])})}
     return runs
 
 
