@@ -60,12 +60,18 @@ def test_smoke_config_is_valid(config):
          "'float32'"),
     ],
 )
-def test_bad_value_names_key_value_and_range(config, path, value, expected):
+def _with(config, path, value):
+    """A copy of ``config`` with ``value`` at the key ``path``."""
     bad = copy.deepcopy(config)
     node = bad
     for part in path[:-1]:
         node = node[part]
     node[path[-1]] = value
+    return bad
+
+
+def test_bad_value_names_key_value_and_range(config, path, value, expected):
+    bad = _with(config, path, value)
     with pytest.raises(ConfigError) as err:
         validate_config(bad, SCHEMA)
     assert expected in str(err.value)
@@ -180,11 +186,7 @@ def test_schema_choices_mirror_the_material_declarations():
 )
 def test_non_finite_number_is_rejected_once_with_its_range(config, path, value, expected):
     """YAML's .nan / .inf pass JSON Schema's comparisons; each is named once, with its range."""
-    bad = copy.deepcopy(config)
-    node = bad
-    for part in path[:-1]:
-        node = node[part]
-    node[path[-1]] = value
+    bad = _with(config, path, value)
     with pytest.raises(ConfigError) as err:
         validate_config(bad, SCHEMA)
     lines = str(err.value).splitlines()[1:]
