@@ -38,6 +38,16 @@ def test_smoke_config_is_valid(config):
     validate_config(merged(config, smoke), SCHEMA)
 
 
+def _with(config, path, value):
+    """A copy of ``config`` with ``value`` at the key ``path``."""
+    bad = copy.deepcopy(config)
+    node = bad
+    for part in path[:-1]:
+        node = node[part]
+    node[path[-1]] = value
+    return bad
+
+
 @pytest.mark.parametrize(
     "path, value, expected",
     [
@@ -60,16 +70,6 @@ def test_smoke_config_is_valid(config):
          "'float32'"),
     ],
 )
-def _with(config, path, value):
-    """A copy of ``config`` with ``value`` at the key ``path``."""
-    bad = copy.deepcopy(config)
-    node = bad
-    for part in path[:-1]:
-        node = node[part]
-    node[path[-1]] = value
-    return bad
-
-
 def test_bad_value_names_key_value_and_range(config, path, value, expected):
     bad = _with(config, path, value)
     with pytest.raises(ConfigError) as err:
