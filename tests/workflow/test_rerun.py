@@ -85,10 +85,11 @@ def runs(*groups, relax=True):
              "study_reproduction": 1, **REPORT},
         ),
         (  # the nominal pellet velocity: only the gap stage, whose library and virtual
-            # experiments centre on it; the validation runs and the studies go at the trials'
-            # average speeds (impact.velocity_source: trial_average)
+            # experiments centre on it, and the report -- not the reproduction table (no gap
+            # row); the validation runs and the studies go at the trials' average speeds
+            # (impact.velocity_source: trial_average)
             {"impact": {"velocity_m_s": 4.0}},
-            {**GAP, **REPORT},
+            {**GAP, "report": 1, "all": 1},
         ),
         (  # every pellet at the reported velocity instead: the impact case and the studies at
             # it -- never the velocity study (the paper's table gives its velocities) or Figs 3,
