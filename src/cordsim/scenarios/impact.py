@@ -582,8 +582,9 @@ def loading_mean_strain_rate(eng: Engine, ds: xr.Dataset) -> xr.Variable:
     of the maximum-deformation state over the time it took, as read off two output states.
 
     Why: the paper's Fig. 12 counts the cord's "maximum mean strain rate"; this measure, not
-    the largest sampled rate (:func:`contact_strain_rate`), reproduces its fractions and their
-    fall from pellet I to III (docs/reproduction.md)."""
+    the largest sampled rate (:func:`contact_strain_rate`), gives its fractions for pellets I
+    and II within 2 points and falls from pellet I to III, though less than the paper's
+    (docs/reproduction.md)."""
     times = ds.field_time.values
     t_contact = float(ds.time.values[0] - ds.time_from_contact.values[0])
     t_peak = float(ds.time.values[np.argmax(ds.pellet_displacement.values)])
