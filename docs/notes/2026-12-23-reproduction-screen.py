@@ -9,7 +9,7 @@ by several candidate rate measures; the summary goes to results/screen/NAME.json
     python docs/notes/2026-12-23-reproduction-screen.py NAME MESH PELLET [key=value ...]
 
 keys: velocity, subcycle, end_at, pia_mu_scale, cord_mu_scale, pia_alpha, pia_linear, reading,
-support_friction, friction, penalty_scale, prestretch, fillet, bulk_form. The runs of the CSV
+support_friction, friction, penalty_scale, prestretch, fillet, bulk_form, formulation. The runs of the CSV
 ran at the commits of that day; those started after the compression_reference change report
 `compression` over the nominal depth, the others over the relaxed one (the CSV's
 deformation_over_relaxed_depth_pct is the same for all).
@@ -41,6 +41,8 @@ sec["velocity_m_s"] = float(opts.get("velocity", 4.5))
 for k in ("support_friction", "friction", "penalty_scale", "prestretch"):
     if k in opts:
         sec[k] = float(opts[k])
+if "formulation" in opts:
+    sec["formulation"] = opts["formulation"]
 if "fillet" in opts:
     sec["fillet_mm"] = float(opts["fillet"])
 mats = {"cord": copy.deepcopy(cfg["materials"]["cord"]), "pia": copy.deepcopy(cfg["materials"]["pia"])}
@@ -70,7 +72,7 @@ def capture(eng, ds, s):
     return orig(eng, ds, s)
 
 
-impact_metrics.contact_strain_rate = capture
+imp.contact_strain_rate = capture  # where run_impact looks it up
 t0 = time.time()
 ds = imp.run_impact(mesh, mats, pellet, settings)
 wall = time.time() - t0
