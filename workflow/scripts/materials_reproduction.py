@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cordsim.fitting import reproduction_rows
+from cordsim.table1 import reproduction_rows
 from cordsim.io import script_logging, write_csv
 from cordsim.reproduction import table
 
