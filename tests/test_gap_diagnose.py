@@ -20,16 +20,8 @@ from scipy.interpolate import RBFInterpolator
 
 from cordsim.gap import emulator, space, stats
 from cordsim.gap import report as gap_report
-from cordsim.gap.diagnose import (
-    DiagnosisSettings,
-    alternatives,
-    case_weights,
-    diagnose,
-    emulators_from_library,
-    model_error,
-    noise_floor,
-    parsimonious,
-)
+from cordsim.gap.decision import alternatives, case_weights, model_error, noise_floor, parsimonious
+from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
 from cordsim.gap.fit import Predictor, discretisation_key, model_for
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial

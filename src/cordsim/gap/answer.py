@@ -13,7 +13,7 @@ presence probability is P(a) = sum of p_m over the models m that contain a. With
 * when no set exceeds q (the baseline itself holds more than 1 - q), ``unexplained``.
 
 ``none`` and ``unexplained`` keep the meaning of the point decision
-(:func:`cordsim.gap.diagnose.decide`): ``none`` when the calibration gap is within the
+(:func:`cordsim.gap.decision.decide`): ``none`` when the calibration gap is within the
 threshold; ``unexplained`` when the answer's most probable model does not resolve the gap
 (remove more of it than its emulator's error), leaves more than ``residual_fraction`` of it or
 does not shrink the held-out gap.

@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from cordsim.gap.answer import SET_SEPARATOR, UNEXPLAINED  # noqa: E402
-from cordsim.gap.diagnose import judge  # noqa: E402
+from cordsim.gap.decision import judge  # noqa: E402
 from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 

@@ -10,23 +10,23 @@
   sample size, the difference to the baseline and each parameter's identifiability;
 * ``cause``: ``none`` when the baseline's calibration misfit is within the threshold: the larger
   of ``gap_threshold`` (relative RMS; the resolution set by noise, discretisation and emulator
-  error) and ``noise_multiple`` times the data's own noise floor (:func:`noise_floor`: a model
+  error) and ``noise_multiple`` times the data's own noise floor (:func:`~cordsim.gap.decision.noise_floor`: a model
   cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
   as a gap by their noise alone); otherwise the best candidate by BIC among those that
   *resolve* the gap -- remove more of it than ``emulator_margin`` times their emulator's
-  leave-one-out error, weighted over the calibration cases as the gap is (:func:`model_error`;
+  leave-one-out error, weighted over the calibration cases as the gap is (:func:`~cordsim.gap.decision.model_error`;
   a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat
   its best resolved member by ``pair_margin``, else the member is the candidate) -- when it
   beats the baseline by ``bic_margin``, leaves at most ``residual_fraction`` of the calibration
   gap (or less than the threshold) and shrinks the held-out gap; else ``unexplained`` (the
   best candidate is still reported, as partial). With ``gap_decision: per_channel`` each
   channel's gap is held against its own threshold and all of this is read on the channels
-  above it only (:func:`judge`; every subset's inputs are in the report's ``scopes``), so
+  above it only (:func:`~cordsim.gap.decision.judge`; every subset's inputs are in the report's ``scopes``), so
   that a channel without a gap (an indentation curve that an impact effect does not move)
   does not dilute the other's;
 * ``answer``: the probability rule (:mod:`cordsim.gap.answer`): every model's Laplace evidence
   with the emulators' errors in the likelihood (:mod:`cordsim.gap.evidence`), the posterior
-  ``model_probabilities``, each mechanism's presence probability
+  ``model_probabilities`` (:mod:`cordsim.gap.decision`), each mechanism's presence probability
   (``mechanism_probabilities``), and the cause, pair or smallest set of candidates (``a|b``)
   whose probability exceeds ``name_probability``; ``none`` as the point decision's, and
   ``unexplained`` when no set is probable or its most probable model fails the point
@@ -61,12 +61,14 @@ import numpy as np
 import xarray as xr
 
 from cordsim.analysis import until_return
-from cordsim.gap import emulator, evidence, space, stats
+from cordsim.gap import emulator, space
 from cordsim.gap.answer import decide_answer, mechanism_probabilities
+from cordsim.gap.decision import (alternatives, applied_threshold, case_weights, judge, model_error,
+                                  model_probabilities, noise_floor, noise_level, parsimonious)
 from cordsim.gap.fit import FitResult, Predictor, fit_model, model_for, refit_specimens
 from cordsim.gap.library import Case, load_runs
 from cordsim.gap.trials import Trial
-from cordsim.gap.where import case_metrics, gap_split, model_at, sample_weights
+from cordsim.gap.where import case_metrics, gap_split, model_at
 
 log = logging.getLogger(__name__)
 
@@ -369,179 +371,6 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     }
 
 
-def model_probabilities(fits: Mapping[str, FitResult], cal: Sequence[Trial],
-                        checks: Mapping[str, Mapping[str, Any]]
-                        ) -> tuple[dict[str, float], dict[str, float]]:
-    """(posterior probability, ln evidence) of every fitted model on the calibration trials
-    ``cal`` (:mod:`cordsim.gap.evidence`): one noise model for all, per channel that of the fit
-    with the smallest innovation sd (its sd and its trials' AR(1) coefficients), with each
-    model's emulator error (:func:`emulator_sd`) in quadrature."""
-    reference = {c: min(fits.values(), key=lambda f: f.sigma[c])
-                 for c in {t.case.channel for t in cal}}
-    noise = {c: f.sigma[c] for c, f in reference.items()}
-    phis = {t.name: stats.ar1_coefficient(reference[t.case.channel].residuals[t.name])
-            for t in cal}
-    peak = {case: max(float(np.max(np.abs(t.y))) for t in cal if t.case.key == case)
-            for case in {t.case.key for t in cal}}
-    log_z = {name: evidence.fit_log_evidence(f, cal, noise, phis,
-                                             emulator_sd(name, peak, checks))
-             for name, f in fits.items()}
-    return evidence.posterior(log_z, evidence.model_prior(list(fits))), log_z
-
-
-def emulator_sd(name: str, peak: Mapping[str, float],
-                checks: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
-    """Per case (``peak``: the case's peak |y|), the absolute error of a model's prediction
-    from its emulators' errors (:func:`effect_error`) root-sum-squared over the emulators the
-    prediction adds: the baseline's for the baseline, the effect's for one effect, both
-    effects' and the baseline's for a superposed pair."""
-    effects = model_for(name).effects
-    used = effects if len(effects) == 1 else (*effects, space.BASELINE)
-    return {case: p * math.sqrt(sum(effect_error(e, case, checks) ** 2 for e in used))
-            for case, p in peak.items()}
-
-
-def effect_error(effect: str, case: str, checks: Mapping[str, Mapping[str, Any]]) -> float:
-    """An emulator's error (share of the peak): its leave-one-out RMS, the validation runs'
-    where it has none, 0 without checks."""
-    c = checks.get(f"{effect}/{case}")
-    if c is None:
-        return 0.0
-    return c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
-
-
-def parsimonious(best: Mapping[str, Any] | None, candidates: Sequence[Mapping[str, Any]],
-                  margin: float) -> Mapping[str, Any] | None:
-    """``best``, or -- when it is a pair that beats its best resolved member by less than
-    ``margin`` in BIC -- that member (0: off)."""
-    if best is None or margin <= 0 or "+" not in best["model"]:
-        return best
-    members = [r for r in candidates if r["model"] in best["model"].split("+") and r["resolved"]]
-    single = min(members, key=lambda r: r["bic"], default=None)
-    return single if single is not None and single["bic"] - best["bic"] < margin else best
-
-
-def alternatives(chosen: str, ranking: Sequence[Mapping[str, Any]], margin: float
-                 ) -> list[dict[str, Any]]:
-    """The single candidates other than ``chosen`` whose BIC is less than ``margin`` above its
-    own, best first: model, BIC difference to ``chosen`` and whether it resolves the gap."""
-    ref = next(r["bic"] for r in ranking if r["model"] == chosen)
-    return [{"model": r["model"], "delta_bic": r["bic"] - ref, "resolved": r["resolved"]}
-            for r in ranking
-            if r["model"] not in (chosen, space.BASELINE) and "+" not in r["model"]
-            and r["bic"] - ref < margin]
-
-
-def model_error(name: str, weights: Mapping[str, float],
-                checks: Mapping[str, Mapping[str, Any]]) -> float:
-    """A model's emulator error on the calibration cases (share of the peak), on the scale of
-    the calibration gap it is compared with: per effect the mean-square leave-one-out error of
-    the calibration cases (the validation runs' where a case has no leave-one-out) with the
-    cases' ``weights`` in that gap (:func:`case_weights`; an emulator error in one channel can
-    fake only its share of a gap over two), then root-sum-squared over the model's effects
-    (0 for the baseline and for effects without checks)."""
-    total = 0.0
-    for effect in model_for(name).effects:
-        errs = {case: effect_error(effect, case, checks)
-                for case in weights if f"{effect}/{case}" in checks}
-        w = sum(weights[case] for case in errs)
-        total += sum(weights[case] * e ** 2 for case, e in errs.items()) / w if w else 0.0
-    return math.sqrt(total)
-
-
-def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
-    """Each calibration case's weight in ``total_rel_rms``: the sum of its residual samples'
-    :func:`~cordsim.gap.where.sample_weights` (the weights of all cases sum to 1)."""
-    weight = sample_weights(cal, res)
-    out: dict[str, float] = {}
-    for t in cal:
-        out[t.case.key] = out.get(t.case.key, 0.0) + weight[t.case.channel] * res[t.name].size
-    return out
-
-
-def judge(verdicts: Mapping[str, Mapping[str, Any]], per_channel: Mapping[str, Mapping[str, float]],
-          gap_threshold: float, settings: Mapping[str, Any]) -> tuple[str, str, tuple[str, ...]]:
-    """(cause, reason, the channels decided on) from a report's ``scopes`` (``verdicts``) and
-    per-channel calibration gaps and noise floors: with ``gap_decision`` ``pooled`` the gap of
-    all channels together decides; with ``per_channel`` only the channels whose own gap exceeds
-    their own threshold (none of them: cause none), so that a channel without a gap does not
-    dilute one in the other. ``settings``: the report's (noise_multiple, bic_margin,
-    residual_fraction, gap_decision); ``gap_threshold`` apart, so that a sweep can vary it."""
-    k = settings["noise_multiple"]
-    limit = {c: applied_threshold(gap_threshold, k, v["noise_floor"])
-             for c, v in per_channel.items()}
-    scope = tuple(sorted(per_channel))
-    if settings["gap_decision"] == "per_channel":
-        scope = tuple(c for c in scope if per_channel[c]["gap"] > limit[c])
-        if not scope:
-            return space.BASELINE, "no channel's calibration gap above its threshold: " + ", ".join(
-                f"{c} {v['gap']:.4f} <= {limit[c]:.4f}" for c, v in per_channel.items()), scope
-    v = verdicts["+".join(scope)]
-    cause, reason = decide(v["gap"], v["best"], v["held"],
-                           applied_threshold(gap_threshold, k, v["noise_floor"]),
-                           settings["bic_margin"], settings["residual_fraction"])
-    return cause, (f"{'+'.join(scope)}: {reason}" if settings["gap_decision"] == "per_channel"
-                   else reason), scope
-
-
-def decide(gap_before: float, best: Mapping[str, Any] | None,
-           held: tuple[float, float] | None, gap_threshold: float, bic_margin: float,
-           residual_fraction: float) -> tuple[str, str]:
-    """(cause, reason) from the baseline's calibration gap, the best resolved candidate's ranking
-    row (None: no candidate resolves the gap) and the held-out gaps (baseline, that candidate;
-    None without held-out cases): the rule of the module docstring (the thresholds are
-    :class:`DiagnosisSettings`' fields)."""
-    if gap_before <= gap_threshold:
-        return space.BASELINE, f"calibration gap {gap_before:.4f} <= threshold {gap_threshold:.4f}"
-    if best is None:
-        return "unexplained", (f"calibration gap {gap_before:.4f}: no candidate removes more of it "
-                               "than its emulator's error")
-    name = best["model"]
-    if best["delta_bic"] > -bic_margin:
-        return "unexplained", (f"best candidate {name}: delta BIC {best['delta_bic']:.1f} > "
-                               f"-{bic_margin}")
-    if best["calibration_rel_rms"] > max(gap_threshold, residual_fraction * gap_before):
-        return "unexplained", (
-            f"best candidate {name} leaves {best['calibration_rel_rms']:.4f} of "
-            f"{gap_before:.4f} (more than residual_fraction {residual_fraction} and "
-            f"threshold {gap_threshold:.4f})")
-    if held is not None and not held[1] < held[0]:
-        return "unexplained", f"best candidate {name} does not shrink the held-out gap"
-    return name, (f"delta BIC {best['delta_bic']:.1f}, calibration gap {gap_before:.4f} -> "
-                  f"{best['calibration_rel_rms']:.4f}")
-
-
-def noise_level(trials: Sequence[Trial]) -> dict[str, float]:
-    """Per channel: the measurement noise sd estimated from the data alone (third differences,
-    :func:`cordsim.gap.stats.noise_sd`, mean over trials) as a share of the channel's peak --
-    the floor under any relative RMS gap."""
-    out = {}
-    for ch in sorted({t.case.channel for t in trials}):
-        group = [t for t in trials if t.case.channel == ch]
-        peak = max(float(np.max(np.abs(t.y))) for t in group)
-        out[ch] = float(np.mean([stats.noise_sd(t.y) for t in group])) / peak
-    return out
-
-
-def noise_floor(trials: Sequence[Trial], cal: Sequence[Trial]) -> float:
-    """The calibration gap that the noise alone leaves: per channel of the calibration trials
-    ``cal``, the noise sd estimated from all ``trials`` of it (a property of the measurement,
-    not of the fit: more samples, less scatter; from ~40 samples it scatters by ~25%) over the
-    calibration trials' peak, pooled over the channels with equal weight as ``total_rel_rms``
-    pools the misfit."""
-    level = []
-    for ch in sorted({t.case.channel for t in cal}):
-        sd = float(np.mean([stats.noise_sd(t.y) for t in trials if t.case.channel == ch]))
-        level.append(sd / max(float(np.max(np.abs(t.y))) for t in cal if t.case.channel == ch))
-    return float(np.sqrt(np.mean(np.square(level))))
-
-
-def applied_threshold(gap_threshold: float, noise_multiple: float, floor: float) -> float:
-    """The gap below which the cause is ``none``: ``gap_threshold``, or ``noise_multiple``
-    times the data's noise floor where that is larger."""
-    return max(gap_threshold, noise_multiple * floor)
-
-
 def _with_held(fit: FitResult, ev: Mapping[str, Any]) -> FitResult:
     """The fit with the held-out cases' refitted values, offsets and residuals added (for
     metrics, figures)."""
@@ -559,7 +388,4 @@ def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitRe
                      **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
 
 
-__all__ = ["GAP_DECISIONS", "DiagnosisSettings", "alternatives", "applied_threshold",
-           "case_weights", "decide", "diagnose", "effect_error", "emulator_sd",
-           "emulators_from_library", "judge", "model_error", "model_probabilities", "noise_floor",
-           "parsimonious"]
+__all__ = ["GAP_DECISIONS", "DiagnosisSettings", "diagnose", "emulators_from_library"]
