@@ -35,7 +35,7 @@ meshes:
   core_fraction: 0.75         # O-grid inner block size (cordsim.mesh.divisions); 0.75 gives the
                               # paper's element counts within 8% at 0.8 mm (0.6: cord +29%)
   area_preserving: true       # boundary nodes pushed out by the chord sag: exact section area
-  quality_bar:                # issue 4: no inverted element, scaled Jacobian >= 0.5, volume 0.5%
+  quality_bar:                # no inverted element, scaled Jacobian >= 0.5, volume 0.5%
     min_scaled_jacobian: 0.5
     max_volume_rel_error: 0.005
   cases:
@@ -143,8 +143,8 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
                                # pellet turns back: all a mesh-convergence run needs) |
                                # separation (stop just after the pellet leaves the cord)
 
-# The impact studies (issue 8; cordsim.studies, workflow/rules/studies.smk).
-studies:                       # issue 8: the impact studies, every pellet of impact.pellets, in
+# The impact studies (cordsim.studies, workflow/rules/studies.smk).
+studies:                       # the impact studies, every pellet of impact.pellets, in
                                # the default QLV reading (materials.cord.viscoelastic.reading)
   mesh_convergence:            # paper: Richardson extrapolation over 0.8 / 0.4 / 0.2 mm
     meshes: [impact_h0.2_t0.13_quarter, impact_h0.4_t0.13_quarter,
@@ -190,7 +190,7 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
   rates:                     # nominal rates; velocity = rate x initial AP depth of the mesh
     - {rate_per_s: 0.5, target_dt_us: 80.0}   # mass scaled (pia step ~0.9 us unscaled)
     - {rate_per_s: 5.0, target_dt_us: 8.0}    # mass scaled
-    - {rate_per_s: 50.0, target_dt_us: null}  # issue 5: no mass scaling at 50 /s
+    - {rate_per_s: 50.0, target_dt_us: null}  # no mass scaling at 50 /s
   model:
     preload_N: 0.2           # paper: 0.2 N, as in the experiment (whole specimen)
     face_area_mm2: 19.6      # paper: 5 mm indenter, 19.6 mm^2
@@ -208,13 +208,13 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
              indentation_h0.45_t0.13_quarter]
     rate_per_s: 50.0         # not stated; the unscaled rate, so mass scaling cannot mix in
     compressions: [0.1, 0.2, 0.3, 0.4, 0.5]
-  mass_scaling_check:        # issue 5: force within 1% of a run with less scaling
+  mass_scaling_check:        # force within 1% of a run with less scaling
     rate_per_s: 0.5
     target_dt_us: 40.0       # half the 0.5 /s target: 4x less added mass
     checkpoint_compression: 0.6   # the paper's 60% agreement limit
 
-# Sim-to-real gap diagnosis (issue 7; cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
-gap:                         # sim-to-real gap diagnosis (issue 7; docs/gap.md)
+# Sim-to-real gap diagnosis (cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
+gap:                         # sim-to-real gap diagnosis (docs/gap.md)
   enabled: false             # off: the default run is the paper's stages; the gap stage is
                              # opt-in: config/gap_medium.yaml (workstation) or
                              # config/gap_full.yaml (cluster; docs/gap.md "Cost")

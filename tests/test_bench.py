@@ -1,4 +1,4 @@
-"""The benchmark command runs and reports every row of issue 9's table (no timing is asserted:
+"""The benchmark command runs and reports every row of docs/performance.md's table (no timing is asserted:
 speed is measured by the command, not by tests)."""
 
 import json

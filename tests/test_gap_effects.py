@@ -57,7 +57,7 @@ def test_catalogue_names_parts_and_sizes():
     assert len(OUTSIDE) >= 2 and not set(OUTSIDE) & set(CANDIDATES)
     for name, e in ALL.items():
         assert e.name == name and e.part in ("cord", "pia") and e.description
-        assert 1 <= len(e.parameters) <= 3  # issue 7: at most three parameters per effect
+        assert 1 <= len(e.parameters) <= 3  # at most three parameters per effect (docs/gap.md)
         for p in e.parameters:
             assert p.low <= p.high and p.source and p.unit
 

@@ -1,4 +1,4 @@
-"""Impact case (issue 6): metrics against hand-computed cases, the pre-stretched state against the
+"""Impact case: metrics against hand-computed cases, the pre-stretched state against the
 analytic uniaxial force, and the pellet-cord momentum exchange, on a short coarse quarter model.
 
 The cord is the Table 1 Ogden law without the Prony terms: in the ``overstress`` reading that is

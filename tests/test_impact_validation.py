@@ -1,4 +1,4 @@
-"""The impact case against digitised trials (issue 8): maximum deformation, CORA and unloading
+"""The impact case against digitised trials: maximum deformation, CORA and unloading
 rows on synthetic trials whose answers are known by construction, and the rows' reasons when
 there are none.
 

@@ -1,4 +1,4 @@
-"""Indentation case (issue 5): preload trigger, support/indenter balance, run planning and the
+"""Indentation case: preload trigger, support/indenter balance, run planning and the
 post-processing (force at compressions, mesh-study table, reproduction rows, Fig. 6)."""
 
 from __future__ import annotations
@@ -213,7 +213,7 @@ def test_fig6_says_when_no_experimental_curves_are_bundled():
 
 @pytest.mark.slow
 def test_mass_scaling_check_passes_on_a_coarse_model():
-    """Issue 5's criterion on the 66-element model at 5 /s, preload 0.2 N: mass scaled to 10 us
+    """The mass-scaling criterion (force within 1% of a run with less scaling) on the 66-element model at 5 /s, preload 0.2 N: mass scaled to 10 us
     (the pia ~90x its mass: it alone sets the step) against 5 us, force at 10, 20 and 30%
     compression within 1% and kinetic / internal energy below 1%. Measured 0.4-0.6% (forces at
     equal travel agree to 0.1-0.5% for 10, 5, 2.5 us and no scaling, with or without mass

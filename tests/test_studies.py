@@ -1,4 +1,4 @@
-"""The impact studies (issue 8): run plans, the Celik GCI table, the pia and velocity tables, the
+"""The impact studies: run plans, the Celik GCI table, the pia and velocity tables, the
 reproduction rows and Figs 3, 10, 11 -- each checked against hand-computed values."""
 
 import math

@@ -1,6 +1,6 @@
 """Solver benchmark: ns per element-cycle of the element + material kernel and of the whole
 cycle, ``full`` and ``reduced``, cord material (Ogden + 3 Prony terms, paper Table 1), at the
-requested mesh sizes and thread counts: the rows of issue 9's table (kernel, whole cycle over
+requested mesh sizes and thread counts: the rows of docs/performance.md's table (kernel, whole cycle over
 kernel, bytes per element with all state, 2-thread speed-up), with peak RSS, the machine's load,
 machine and commit. Each figure is the best of ``--repeats`` timed runs. The profile split: the
 same element pass with a do-nothing law (:mod:`cordsim.materials.null`) gives the kinematics'

@@ -9,8 +9,8 @@ every numeric one (a string label such as a part name has no unit). Numeric attr
 numbers. netCDF and CF have no boolean type, and CF writes flags as integers, so a boolean
 attribute is stored as an ``int8`` 0 / 1 and named in the ``boolean_attributes`` global
 attribute; :func:`read_netcdf` turns those back into ``bool``, so ``if ds.attrs[...]`` reads as
-it was written (the JSON strings ``'true'`` / ``'false'`` stored before were both truthy).
-Mappings, sequences and ``None`` are stored as JSON strings, as before.
+it was written (a JSON string ``'false'`` would be truthy). Mappings, sequences and ``None`` are
+stored as JSON strings.
 """
 
 from __future__ import annotations

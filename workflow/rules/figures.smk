@@ -1,4 +1,4 @@
-# Figures and report stage (issue 8, Assembly): Figs 1-2 (the model set-ups, drawn from the study
+# Figures and report stage: Figs 1-2 (the model set-ups, drawn from the study
 # meshes and the rigid bodies) and results/report.html, the page a person reads first. Include it
 # after every other stage: its report takes every final figure and table the stages list in
 # STAGE_TARGETS (common.smk), read when the DAG is built.
@@ -37,7 +37,7 @@ EXPECTED_TABLES = {
     "Velocity sensitivity: the paper's min / average / max pellet velocities":
         "results/tables/velocity_study.csv",
 }
-# The gap diagnosis (issue 7, gap.smk) when its stage is enabled: every row of these tables comes
+# The gap diagnosis (gap.smk) when its stage is enabled: every row of these tables comes
 # from virtual experiments or the emulated model (their headings and `source` column say so).
 if config["gap"]["enabled"]:
     EXPECTED_TABLES.update({
@@ -53,8 +53,8 @@ if config["gap"]["enabled"]:
             "results/tables/gap_emulator.csv",
     })
 # Figures whose stage falls back to virtual (generated) data when data/experimental/<kind> holds
-# no user files: the material fits (Figs 4-5, materials.smk) and the trial averages of Fig. 3
-# (issue 8). The figures that only compare with experiment (6-13) draw no data instead, which is
+# no user files: the material fits (Figs 4-5, materials.smk) and the trial averages of Fig. 3.
+# The figures that only compare with experiment (6-13) draw no data instead, which is
 # not virtual. The report flags these figures.
 FIGURE_DATA_KIND = {"fig3": "impact", "fig4": "cord_compression", "fig5": "pia_tension"}
 VIRTUAL_FIGURES = sorted((f for f, kind in FIGURE_DATA_KIND.items() if not find_files(kind)),

@@ -1,4 +1,4 @@
-# Gap stage (issue 7): the sim-to-real gap diagnosis (docs/gap.md). A library of runs per effect
+# Gap stage: the sim-to-real gap diagnosis (docs/gap.md). A library of runs per effect
 # (and the baseline), case and design point (cordsim.gap.library.plan names them
 # <effect>__<case>__<d|v>_<k>: one job each), the emulators' check against the validation runs,
 # the blind suite (virtual experiments with withheld effects on other meshes, each diagnosed

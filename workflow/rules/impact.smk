@@ -1,4 +1,4 @@
-# Impact stage (issue 6): the Persson et al. (2009) pellet impacts. Every run (pellets x both QLV
+# Impact stage: the Persson et al. (2009) pellet impacts. Every run (pellets x both QLV
 # readings on the study mesh) is named by cordsim.impact_plan.plan as <pellet>_<reading>;
 # each starts from a relaxed pre-stretched state that every run of the same mesh, materials and
 # relaxation settings shares (rule impact_relax); then the runs table (results, cost), the QLV

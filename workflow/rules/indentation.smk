@@ -1,4 +1,4 @@
-# Indentation stage (issue 5): the Fradet et al. (2016) transverse indentation case. Every run
+# Indentation stage: the Fradet et al. (2016) transverse indentation case. Every run
 # (three rates x both QLV readings on the study mesh, the mesh study, the mass-scaling check) is
 # named by cordsim.scenarios.indentation.plan; then the mesh-study table, the runs table (cost,
 # inertia), the mass-scaling check, Fig. 6 and this case's reproduction rows.

@@ -1,4 +1,4 @@
-# Materials stage (issue 2): single-element responses of the Table 1 models, the material fits
+# Materials stage: single-element responses of the Table 1 models, the material fits
 # (on digitised curves in data/experimental/ when present, otherwise on virtual curves generated
 # from Table 1 and labelled virtual), Table 1 fitted vs paper, and Figs 4-5.
 

@@ -1,4 +1,4 @@
-# Meshes stage (issue 4): Gmsh all-hex O-grid cord-pia meshes for both validation cases, every
+# Meshes stage: Gmsh all-hex O-grid cord-pia meshes for both validation cases, every
 # mesh size, each as .msh + compact .npz, and the quality table results/meshes/quality.csv.
 # Mesh names: <case>_h<element size mm>_t<pia thickness mm>_<symmetry> (cordsim.mesh.spec).
 

@@ -1,4 +1,4 @@
-# Studies stage (issue 8): mesh convergence (Richardson / GCI, Celik et al. 2008), pellet velocity
+# Studies stage: mesh convergence (Richardson / GCI, Celik et al. 2008), pellet velocity
 # sensitivity (Fig. 11) and pia thickness / material (Fig. 10) on the impact case, the trajectory
 # phases and trial average (Fig. 3), and the studies' reproduction rows. Include after
 # impact.smk: every simulation is a run of rule impact_run, added to IMP_RUNS here

@@ -12,7 +12,7 @@ and sources are read from ``data/gap/effects.csv``, the one place they are recor
     >>> out["cord"]["viscoelastic"]["prony"][-1]
     {'G': 0.1, 'beta_per_s': 3000.0}
 
-Candidates (issue 7): ``rate_extension`` (an extra Prony term above the 77.22 /s calibration),
+Candidates: ``rate_extension`` (an extra Prony term above the 77.22 /s calibration),
 ``cord_damage`` (Ogden-Roxburgh softening on unloading), ``pia_failure`` (pia tearing beyond a
 failure strain), ``fluid_flow`` (poro-viscous drainage of the cord's volumetric stiffness).
 :data:`OUTSIDE` holds real mechanisms that are none of these, for the blind suite.
@@ -110,7 +110,7 @@ def _effect(name: str) -> Effect:
     return Effect(name, part, description, _PARAMETERS[name])
 
 
-#: the effects the diagnosis fits (issue 7)
+#: the effects the diagnosis fits
 CANDIDATES: dict[str, Effect] = {n: _effect(n) for n in _CANDIDATE_NAMES}
 #: real mechanisms outside the candidate list (the diagnosis should call them "unexplained")
 OUTSIDE: dict[str, Effect] = {n: _effect(n) for n in _OUTSIDE_NAMES}

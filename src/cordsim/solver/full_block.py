@@ -9,7 +9,7 @@ material laws (:mod:`cordsim.materials.dispatch`; docs/performance.md): in
 from :mod:`cordsim.materials.vecmath`. Two rules keep the vector loops fast, each measured
 (docs/performance.md, item 11): the fixed stride lets LLVM treat all rows of an array as one
 address range, so a vectorised loop needs one run-time overlap check per pair of arrays (with a
-run-time row stride every row was a range of its own, and the hundreds of pairwise checks cost
+run-time row stride every row is a range of its own, and the hundreds of pairwise checks cost
 more than the loop); and no vectorised loop reads and writes the same element row (sums over the
 Gauss points are taken in separate passes or in registers). The arithmetic of each lane is that
 of one element processed on its own (same operations, same order), so the result does not depend

@@ -1,10 +1,10 @@
 """The nodal half of the central-difference cycle (steps 3-5 of :mod:`cordsim.solver.engine`) in
-two fused passes over the nodes. Written as NumPy whole-array expressions it took ~15 passes
-with temporaries, serial on the main thread: 28% of a 0.2 mm impact run's wall time on two
-threads (py-spy, docs/performance.md).
+two fused, threaded passes over the nodes: as NumPy whole-array expressions the same update
+takes ~15 passes with temporaries, serial on the main thread (28% of a 0.2 mm impact run's wall
+time on two threads, py-spy, docs/performance.md).
 
-Each node's arithmetic is that of the NumPy expressions it replaces, term by term in the same
-order, so velocities and positions are bitwise what they were. The two energy sums are summed
+Each node's arithmetic is the update's formula term by term in a fixed order, so velocities
+and positions do not depend on the thread count. The two energy sums are summed
 per fixed chunk of :data:`CHUNK` nodes and the chunks' sums then in order, so they do not depend
 on the thread count (they differ from NumPy's pairwise sums at round-off)."""
 

@@ -4,8 +4,8 @@ every Prony history has decayed: the paper's 60 s relaxation reached as its limi
 
 Method: adaptive dynamic relaxation (Underwood 1983): the explicit cycle with a viscous damping
 of the free degrees of freedom set every cycle to critical for the lowest active mode (its
-frequency from the Rayleigh quotient of the last increment). Kinetic-energy peak damping was
-tried first and stalls for nu = 0.499: the dilatational modes (K/G ~ 500) peak every few cycles.
+frequency from the Rayleigh quotient of the last increment). Kinetic-energy peak damping is not
+used: it stalls for nu = 0.499, whose dilatational modes (K/G ~ 500) peak every few cycles.
 Converged when, after ``hold_time`` (the boundary motion is then constant), the out-of-balance
 force on the free degrees of freedom is below ``tolerance`` x the internal force norm (both
 Euclidean over all nodes). The engine is then handed on at rest (t = 0, v = 0, boundary motion
