@@ -288,6 +288,11 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
     n_search: 256            # emulator evaluations per candidate
     ratio_tolerance: 0.2     # unloading ratio within 20% of the reported 2.5
     force_tolerance: 0.1     # indentation below the split within 10% (the paper: within 1 SD)
+  discrimination:            # which mechanisms the library's cases tell apart, which added case
+    noise_rel: 0.005         # would (results/tables/gap_discrimination.csv; docs/gap.md): the
+    n_draws: 8               # synthetic data's white noise (share of each case's peak), data
+    seed: 0                  # sets per hidden candidate and protocol, and the share of the
+    required: 0.9            # detectable ones in which a rival must lose by bic_margin
   blind:                     # >= 16 seeded cases; effects with no values are drawn by the seed
     threshold_sweep: [0.0025, 0.005, 0.0075, 0.01, 0.015, 0.02, 0.03, 0.05]  # post hoc table
     cases:

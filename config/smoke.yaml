@@ -72,6 +72,8 @@ gap:                         # coarse and few: every gap rule runs; nothing here
     n_trials: 1
   paper:
     n_search: 32
+  discrimination:
+    n_draws: 2
   blind:
     cases:
       - {name: b01_none, seed: 101, effects: {}}

@@ -51,7 +51,7 @@ STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_re
 # experiments read the cord and pia materials and the impact section, never indentation (smoke
 # has no indentation case)
 GAP = {"gap_library_run": 30, "gap_virtual": 2, "gap_emulator_check": 1, "gap_diagnose_blind": 2,
-       "gap_blind_summary": 1, "gap_paper": 1}
+       "gap_blind_summary": 1, "gap_paper": 1, "gap_discrimination": 1}
 
 
 def runs(*groups, relax=True):

@@ -51,6 +51,10 @@ if config["gap"]["enabled"]:
         "model)": "results/tables/gap_paper.csv",
         "Gap diagnosis: emulator error on fresh simulations (virtual)":
             "results/tables/gap_emulator.csv",
+        "Gap diagnosis: which candidates the library's cases tell apart (emulator-level, "
+        "virtual)": "results/tables/gap_discrimination.csv",
+        "Gap diagnosis: the added case that would separate what the calibration cannot "
+        "(emulator-level, virtual)": "results/tables/gap_recommendation.csv",
     })
 # Figures whose stage falls back to virtual (generated) data when data/experimental/<kind> holds
 # no user files: the material fits (Figs 4-5, materials.smk) and the trial averages of Fig. 3.

@@ -33,6 +33,8 @@ GAP_IMPACT = {k: v for k, v in config["impact"].items() if k != "field_output_in
 if GAP["enabled"]:
     STAGE_TARGETS.extend([
         "results/tables/gap_emulator.csv",
+        "results/tables/gap_discrimination.csv",
+        "results/tables/gap_recommendation.csv",
         "results/tables/gap_blind.csv",
         "results/tables/gap_blind_confusion.csv",
         "results/tables/gap_blind_thresholds.csv",
@@ -96,6 +98,34 @@ rule gap_emulator_check:
         "../envs/cordsim.yaml"
     script:
         "../scripts/gap_emulator_check.py"
+
+
+# Which candidates the library's cases tell apart and which added case would (emulator-level
+# synthetic data; cordsim.gap.discrimination)
+rule gap_discrimination:
+    input:
+        GAP_LIBRARY_NC,
+    output:
+        matrix="results/tables/gap_discrimination.csv",
+        recommendation="results/tables/gap_recommendation.csv",
+    params:
+        diagnosis=GAP["diagnosis"],
+        candidates=GAP["candidates"],
+        nuisance=GAP["nuisance"],
+        emulator=emulator_options(GAP["library"]),
+        discrimination=GAP["discrimination"],
+    log:
+        "results/logs/gap/discrimination.log",
+    benchmark:
+        "results/benchmarks/gap/discrimination.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_discrimination.py"
 
 
 rule gap_virtual:

@@ -363,7 +363,8 @@ properties:
   gap:
     type: object
     additionalProperties: false
-    required: [enabled, candidates, cases, library, nuisance, diagnosis, virtual, paper, blind]
+    required: [enabled, candidates, cases, library, nuisance, diagnosis, virtual, paper,
+               discrimination, blind]
     properties:
       enabled: {type: boolean}
       candidates:
@@ -482,6 +483,15 @@ properties:
           n_search: {type: integer, minimum: 1, maximum: 100000}
           ratio_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
           force_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+      discrimination:
+        type: object
+        additionalProperties: false
+        required: [noise_rel, n_draws, seed, required]
+        properties:
+          noise_rel: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+          n_draws: {type: integer, minimum: 1, maximum: 1000}
+          seed: {type: integer, minimum: 0}
+          required: {type: number, exclusiveMinimum: 0, maximum: 1}
       blind:
         type: object
         additionalProperties: false
