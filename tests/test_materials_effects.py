@@ -85,12 +85,14 @@ OFF = {"damage": {"softening": 0.0, "energy_scale_Pa": 100.0, "beta": 0.1},
     (CORD, ("damage", "drainage")), (CORD, ("damage",)), (CORD, ("drainage",)),
     (CORD_ELASTIC, ("damage", "failure")), (PIA, ("failure",)), (PIA_LINEAR, ("failure",))])
 def test_off_values_reproduce_the_base_kernel_bit_for_bit(base, sections):
-    """Every effect at its off value: the variant kernel (a different code path: composed split,
-    QLV wrapper with zero Prony terms for an elastic law) gives the base kernel's stress, wave
-    speed and energy exactly along a mixed loading-unloading history."""
+    """Every effect at its off value: the variant wrapping (a different code path, compiled for
+    its parameter type: composed split, QLV wrapper with zero Prony terms for an elastic law)
+    gives the base kernel's stress, wave speed and energy exactly along a mixed
+    loading-unloading history."""
     variant = build(with_(base, **{s: OFF[s] for s in sections}))
     baseline = build(base)
-    assert variant.kernel is not baseline.kernel
+    assert type(variant.params).__name__ == "VariantParams"
+    assert type(baseline.params).__name__ != "VariantParams"
     got, ref = run(variant, mixed_path()), run(baseline, mixed_path())
     for a, b in zip(got, ref):
         np.testing.assert_array_equal(a, b)

@@ -1,9 +1,10 @@
 """Material laws behind one point-kernel contract (docs/architecture.md, "Materials").
 
-``build(spec)`` turns a validated configuration mapping into a :class:`Material`; laws are
-registered by name in :data:`LAWS`, and a ``viscoelastic:`` sub-mapping wraps the law in the QLV
-Prony recursion. The gap study's effect sub-mappings (``damage``, ``failure``, ``drainage``)
-switch to the law's variant kernel (:mod:`cordsim.materials.variant`). Example::
+``build(spec)`` turns a validated configuration mapping into a :class:`Material`. Each law is one
+module with one record (:class:`cordsim.materials.law.Law`), registered by name in :data:`LAWS`
+below; a ``viscoelastic:`` sub-mapping wraps the law in the QLV Prony recursion, and the gap
+study's effect sub-mappings (``damage``, ``failure``, ``drainage``) in the effect variants
+(:mod:`cordsim.materials.variant`). Example::
 
     >>> m = build({"model": "linear_elastic", "E_Pa": 39.3e6, "nu": 0.3, "density_kg_m3": 1130.0})
     >>> round(m.wave_speed0, 1)
@@ -12,21 +13,27 @@ switch to the law's variant kernel (:mod:`cordsim.materials.variant`). Example::
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from types import ModuleType
+from functools import partial
 from typing import Any, NamedTuple
 
 from cordsim.materials import linear_elastic, ogden, variant, viscoelastic
-from cordsim.materials.params import CHOICES, PARAMETERS, Param, validate, validate_variants
+from cordsim.materials.moduli import dilatational_wave_speed
+from cordsim.materials.params import (CHOICES, LAWS, PARAMETERS, Param, register_law, validate,
+                                      validate_variants)
 
-#: registry: name -> law module (``make_params``, ``small_strain_moduli``, ``kernel``, ``kernel_qlv``)
-LAWS: dict[str, ModuleType] = {"ogden": ogden, "linear_elastic": linear_elastic}
+# the package's laws: a new law is its module and one line here
+register_law(ogden.LAW)
+register_law(linear_elastic.LAW)
 
 
 class NoState(NamedTuple):
     """State of an elastic law: nothing."""
+
+
+def _no_state(n_points: int) -> NoState:
+    return NoState()
 
 
 @dataclass(frozen=True)
@@ -47,7 +54,9 @@ class Material:
 
 
 def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
-    """Validate ``spec`` (``key`` names it in errors) and build its :class:`Material`."""
+    """Validate ``spec`` (``key`` names it in errors) and build its :class:`Material`: the law's
+    kernel with its bare parameters, with QLV parameters around them (``viscoelastic:``) or with
+    variant parameters (any effect sub-mapping)."""
     law_spec, visco = validate(spec, key)
     variants = validate_variants(spec, key)
     precision = "float64" if visco is None else visco.history_precision
@@ -55,21 +64,18 @@ def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
     elastic = law.make_params(law_spec)
     K, mu0 = law.small_strain_moduli(elastic)
     if variants:
-        p = variant.make_params(elastic, visco, (K, mu0), variants)
-        return Material("+".join((spec["model"], *variants)), law_spec.density, p,
-                        variant.KERNELS[spec["model"]],
-                        math.sqrt((K + 4.0 / 3.0 * p.qlv.shear_factor * mu0) / law_spec.density),
-                        None if visco is None else visco.reading,
-                        lambda n: variant.new_state(p, n, precision))
-    if visco is None:
-        return Material(spec["model"], law_spec.density, elastic, law.kernel,
-                        math.sqrt((K + 4.0 / 3.0 * mu0) / law_spec.density), None,
-                        lambda n: NoState())
-    params = viscoelastic.make_params(elastic, visco)
-    n_terms = len(visco.G)
-    return Material(spec["model"], law_spec.density, params, law.kernel_qlv,
-                    math.sqrt((K + 4.0 / 3.0 * params.shear_factor * mu0) / law_spec.density),
-                    visco.reading, lambda n: viscoelastic.new_state(n, n_terms, precision))
+        params = variant.make_params(elastic, visco, (K, mu0), variants)
+        qlv, new_state = params.qlv, partial(variant.new_state, params, precision=precision)
+    elif visco is not None:
+        params = qlv = viscoelastic.make_params(elastic, visco)
+        new_state = partial(viscoelastic.new_state, n_terms=len(visco.G), precision=precision)
+    else:
+        params, qlv, new_state = elastic, None, _no_state
+    factor = 1.0 if qlv is None else qlv.shear_factor
+    return Material("+".join((law.name, *variants)), law_spec.density, params, law.kernel,
+                    dilatational_wave_speed(K, mu0, law_spec.density, factor),
+                    None if visco is None else visco.reading, new_state)
 
 
-__all__ = ["CHOICES", "LAWS", "PARAMETERS", "Material", "NoState", "Param", "build"]
+__all__ = ["CHOICES", "LAWS", "PARAMETERS", "Material", "NoState", "Param", "build",
+           "register_law"]

@@ -5,7 +5,7 @@ A jitted function that takes a kernel as an argument is typed by that dispatcher
 which Numba (0.68) cannot key its disk cache: every process compiled the element kernels anew,
 10-20 s per simulation job. Instead the loops call :func:`point_update` with the parameters;
 Numba resolves it while typing to the kernel :func:`register`-ed for that parameter type
-(:func:`cordsim.materials.build` registers every material it builds) and inlines the call, so
+(the engine and the uniaxial driver register each material they are given) and inlines it, so
 the loops' signatures hold data types only and are cached. A parameter type belongs to one
 kernel: registering another for it raises, so a cached loop can never call the wrong law.
 
@@ -56,8 +56,10 @@ def register(params: NamedTuple, kernel: Callable) -> None:
 
 def cacheable(params: NamedTuple) -> bool:
     """Whether loops over this law's points may use the disk cache: only for parameter types of
-    the package itself (importable by every process that reads the cache)."""
-    return type(params).__module__.startswith("cordsim.")
+    the package itself (importable by every process that reads the cache), the wrapped ones too
+    (a law of elsewhere inside ``QLVParams``)."""
+    return type(params).__module__.startswith("cordsim.") and all(
+        cacheable(v) for v in params if hasattr(v, "_fields"))
 
 
 def point_update(p, state, q, F, dt):

@@ -13,6 +13,10 @@ It is LLVM's inlining (``forceinline``), not Numba's (``inline="always"``, which
 callee inside every caller: one block loop took 100 s to compile that way, 4 s this way), so each
 function keeps its own options wherever it is called from.
 
+``shared``: the options of ``point`` without the disk cache, for the bodies that take a law's
+parameters whole (the push-forward, the QLV recursion, the effect variants); they are compiled
+into, and cached with, each law's kernel.
+
 ``block``: a loop over the points of a block (structure-of-arrays inputs and outputs), with the
 options of ``point`` but compiled on its own. LLVM vectorises such a loop only after proving at
 run time that its arrays do not overlap; every component row of a state array is a separate
@@ -36,6 +40,13 @@ POINT_OPTIONS = {"_nrt": False, "error_model": "numpy", "forceinline": True}
 
 #: decorator for point-level law functions: cached, no reference counting, inlined
 point = njit(cache=True, **POINT_OPTIONS)
+
+#: decorator for point-level bodies that every law's kernel calls with its whole parameters
+#: (:mod:`cordsim.materials.law`): as ``point`` but not cached on its own, so a law defined outside
+#: the package never puts its parameter type into a package file's cache index (unreadable
+#: wherever that law's module cannot be imported, :mod:`cordsim.materials.dispatch`); each law's
+#: cached kernel holds the compiled body
+shared = njit(**POINT_OPTIONS)
 
 #: decorator for loops over a block of points that call ``point`` functions
 block = njit(cache=True, _nrt=False, error_model="numpy")

@@ -5,12 +5,11 @@ w_vol, w_iso)``: the isochoric (deviatoric) and volumetric parts of the second P
 stress (Voigt 6-tuples, reference configuration), the longitudinal acoustic
 modulus ``m = rho0 c^2`` of the current state with the deviatoric tangent scaled by
 ``shear_factor`` (the instantaneous viscoelastic factor; 1 for an elastic law), and the
-volumetric and isochoric stored energies per unit reference volume. Each law then binds two
-contract kernels (docs/architecture.md) at module level, ``kernel`` from :func:`elastic_update`
-and ``kernel_qlv`` from :func:`cordsim.materials.viscoelastic.qlv_update`: module-level
-functions, because Numba's disk cache never hits for closures over other jitted functions.
-The contract kernel is ``kernel(p, state, q, F, dt) -> (sigma, c, w)``: Cauchy stress (Voigt
-6-tuple), sound speed and stored energy per reference volume, updating row ``q`` of ``state``.
+volumetric and isochoric stored energies per unit reference volume. Each law's one contract
+kernel (docs/architecture.md) passes it to :func:`cordsim.materials.law.contract`, which for the
+bare law is :func:`elastic_update`. The contract kernel is ``kernel(p, state, q, F, dt) ->
+(sigma, c, w)``: Cauchy stress (Voigt 6-tuple), sound speed and stored energy per reference
+volume, updating row ``q`` of ``state``.
 The element loop sees only the kernel.
 """
 
@@ -18,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from cordsim.materials.jit import point
+from cordsim.materials.jit import point, shared
 from cordsim.materials.tensor import push_forward
 
 
@@ -28,7 +27,7 @@ def wave_speed(m: float, density: float) -> float:
     return math.sqrt(max(m, 0.0) / density)
 
 
-@point
+@shared
 def elastic_update(p, F, split):
     """The elastic law's contract kernel body: push the PK2 ``split`` (the output of the law's
     ``pk2_split(p, F, 1.0)``) forward; returns (sigma, c, w) (reads ``p.density``)."""

@@ -9,15 +9,25 @@ Split for the viscoelastic wrapper: S_vol = K tr(E) I, S_iso = 2 G dev(E) (K = l
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.jit import point
-from cordsim.materials.kernel import elastic_update
+from cordsim.materials.law import Law, contract, elastic, shear_factor
 from cordsim.materials.moduli import bulk_from_shear, shear_from_young
-from cordsim.materials.params import LinearElasticSpec
+from cordsim.materials.params import DENSITY, Param
 from cordsim.materials.tensor import right_cauchy_green
-from cordsim.materials.viscoelastic import qlv_update
+
+
+@dataclass(frozen=True)
+class LinearElasticSpec:
+    """St. Venant-Kirchhoff law from E and nu, SI."""
+
+    E: float
+    nu: float
+    density: float
 
 
 class LinearElasticParams(NamedTuple):
@@ -67,11 +77,17 @@ def pk2_split(p, F, shear_factor):
 
 @point
 def kernel(p, state, q, F, dt):
-    """Contract kernel (docs/architecture.md), elastic: ``p`` is LinearElasticParams, ``state`` unused."""
-    return elastic_update(p, F, pk2_split(p, F, 1.0))
+    """Contract kernel (docs/architecture.md) of the bare, QLV-wrapped or effect-variant law."""
+    return contract(p, state, q, F, dt, pk2_split(elastic(p), F, shear_factor(p)))
 
 
-@point
-def kernel_qlv(p, state, q, F, dt):
-    """Contract kernel wrapped in QLV: ``p`` is a QLVParams around LinearElasticParams."""
-    return qlv_update(p, state, q, F, dt, pk2_split(p.elastic, F, p.shear_factor))
+LAW = Law(
+    name="linear_elastic",
+    parameters=(
+        Param("E_Pa", "Pa", 0.0, math.inf, False, False, "Young's modulus"),
+        Param("nu", "1", -1.0, 0.5, False, False, "Poisson's ratio"),
+        DENSITY,
+    ),
+    choices=(),
+    spec=LinearElasticSpec, make_params=make_params, small_strain_moduli=small_strain_moduli,
+    kernel=kernel)

@@ -14,17 +14,27 @@ the kernel.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import NamedTuple
-
 
 from cordsim.materials import vecmath
 from cordsim.materials.eigen import eigvals_sym3
 from cordsim.materials.jit import point
-from cordsim.materials.kernel import elastic_update
+from cordsim.materials.law import Law, contract, elastic, shear_factor
 from cordsim.materials.moduli import bulk_from_shear
-from cordsim.materials.params import OgdenSpec
+from cordsim.materials.params import DENSITY, Choice, Param
 from cordsim.materials.tensor import det3, right_cauchy_green, sym_inverse, sym_square
-from cordsim.materials.viscoelastic import qlv_update
+
+
+@dataclass(frozen=True)
+class OgdenSpec:
+    """One-term modified Ogden law, SI."""
+
+    mu: float
+    alpha: float
+    nu: float
+    density: float
+    bulk_form: str = "paper"
 
 
 class OgdenParams(NamedTuple):
@@ -149,11 +159,20 @@ def pk2_split(p, F, shear_factor):
 
 @point
 def kernel(p, state, q, F, dt):
-    """Contract kernel (docs/architecture.md), elastic: ``p`` is OgdenParams, ``state`` unused."""
-    return elastic_update(p, F, pk2_split(p, F, 1.0))
+    """Contract kernel (docs/architecture.md) of the bare, QLV-wrapped or effect-variant law."""
+    return contract(p, state, q, F, dt, pk2_split(elastic(p), F, shear_factor(p)))
 
 
-@point
-def kernel_qlv(p, state, q, F, dt):
-    """Contract kernel wrapped in QLV: ``p`` is a QLVParams around OgdenParams."""
-    return qlv_update(p, state, q, F, dt, pk2_split(p.elastic, F, p.shear_factor))
+LAW = Law(
+    name="ogden",
+    parameters=(
+        Param("mu_Pa", "Pa", 0.0, math.inf, False, False,
+              "Ogden coefficient mu (mu0 = mu alpha / 2)"),
+        Param("alpha", "1", 0.0, 50.0, False, True, "Ogden exponent alpha"),
+        Param("nu", "1", 0.0, 0.5, True, False, "Poisson's ratio, sets K (paper Eq. 1)"),
+        DENSITY,
+    ),
+    choices=(
+        Choice("bulk_form", ("paper", "lsdyna"), "paper: K/2 (J-1)^2 (Eq. 1); lsdyna: K (J-1-ln J)"),
+    ),
+    spec=OgdenSpec, make_params=make_params, small_strain_moduli=small_strain_moduli, kernel=kernel)

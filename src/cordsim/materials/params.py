@@ -1,9 +1,12 @@
-"""Declared material parameters (name, unit, range) and the one routine that validates a spec.
+"""Declared material parameters (name, unit, range), the law registry and the one routine that
+validates a spec.
 
-Each law's configuration keys are declared once, as data (:data:`PARAMETERS`, :data:`CHOICES`),
+Each law's configuration keys are declared once, as data, in its record
+(:class:`cordsim.materials.law.Law`); :func:`register_law` enters the record in :data:`LAWS` and
+its keys in :data:`PARAMETERS` and :data:`CHOICES`, beside those of the QLV wrapper and effects,
 so the workflow's config schema can be checked against them by a test and cannot drift. A
 configuration mapping (keys carry units: ``mu_Pa``, ``beta_per_s``) is validated and converted to
-SI exactly once, into one frozen dataclass per law. Every error names the key path, the value and
+SI exactly once, into the law's frozen dataclass. Every error names the key path, the value and
 the allowed range, e.g. ``materials.cord.mu_Pa = -3: must be > 0``.
 """
 
@@ -11,10 +14,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING, Any
 
 from cordsim.units import split_unit, to_si
+
+if TYPE_CHECKING:
+    from cordsim.materials.law import Law
 
 
 @dataclass(frozen=True)
@@ -65,21 +71,13 @@ class Choice:
 
 
 _INF = math.inf
-_DENSITY = Param("density_kg_m3", "kg/m^3", 0.0, _INF, False, False, "mass density")
 
-#: numeric keys of each law and of one Prony term, with unit and range
+#: the mass density, a key of every law
+DENSITY = Param("density_kg_m3", "kg/m^3", 0.0, _INF, False, False, "mass density")
+
+#: numeric keys of each registered law (:func:`register_law`), of one Prony term and of each
+#: effect, with unit and range
 PARAMETERS: dict[str, tuple[Param, ...]] = {
-    "ogden": (
-        Param("mu_Pa", "Pa", 0.0, _INF, False, False, "Ogden coefficient mu (mu0 = mu alpha / 2)"),
-        Param("alpha", "1", 0.0, 50.0, False, True, "Ogden exponent alpha"),
-        Param("nu", "1", 0.0, 0.5, True, False, "Poisson's ratio, sets K (paper Eq. 1)"),
-        _DENSITY,
-    ),
-    "linear_elastic": (
-        Param("E_Pa", "Pa", 0.0, _INF, False, False, "Young's modulus"),
-        Param("nu", "1", -1.0, 0.5, False, False, "Poisson's ratio"),
-        _DENSITY,
-    ),
     "prony": (
         Param("G", "1", 0.0, 1.0, True, True, "normalised Prony shear coefficient G_i"),
         Param("beta_per_s", "1/s", 0.0, _INF, False, False, "Prony decay constant beta_i"),
@@ -111,13 +109,9 @@ PARAMETERS: dict[str, tuple[Param, ...]] = {
 #: optional effect sub-mappings of a material spec, in the order the variant kernel applies them
 VARIANTS = ("damage", "failure", "drainage")
 
-#: string keys of each law (and of the viscoelastic wrapper); the first option is the default
-#: (``bulk_form: paper``); ``reading`` is required
+#: string keys of each registered law and of the viscoelastic wrapper; the first option is the
+#: default (``bulk_form: paper``); ``reading`` is required
 CHOICES: dict[str, tuple[Choice, ...]] = {
-    "ogden": (
-        Choice("bulk_form", ("paper", "lsdyna"), "paper: K/2 (J-1)^2 (Eq. 1); lsdyna: K (J-1-ln J)"),
-    ),
-    "linear_elastic": (),
     "viscoelastic": (
         Choice("reading", ("overstress", "normalized"), "which reading of the paper's Eqs. 2-5"),
         Choice("history_precision", ("float64", "float32"),
@@ -125,26 +119,6 @@ CHOICES: dict[str, tuple[Choice, ...]] = {
                "stays float64; docs/performance.md)"),
     ),
 }
-
-
-@dataclass(frozen=True)
-class OgdenSpec:
-    """One-term modified Ogden law, SI."""
-
-    mu: float
-    alpha: float
-    nu: float
-    density: float
-    bulk_form: str = "paper"
-
-
-@dataclass(frozen=True)
-class LinearElasticSpec:
-    """St. Venant-Kirchhoff law from E and nu, SI."""
-
-    E: float
-    nu: float
-    density: float
 
 
 @dataclass(frozen=True)
@@ -186,23 +160,39 @@ class DrainageSpec:
     drainage_length: float
 
 
-_LAW_SPECS = {"ogden": OgdenSpec, "linear_elastic": LinearElasticSpec}
 _VARIANT_SPECS = {"damage": DamageSpec, "failure": FailureSpec, "drainage": DrainageSpec}
 
+#: registry: law name (the configuration's ``model``) -> its record, in registration order
+LAWS: dict[str, Law] = {}
 
-def validate(spec: Mapping[str, Any], key: str) -> tuple[OgdenSpec | LinearElasticSpec,
-                                                        ViscoelasticSpec | None]:
+
+def register_law(law: Law) -> None:
+    """Enter ``law`` in :data:`LAWS` and its keys in :data:`PARAMETERS` and :data:`CHOICES`; a
+    name is taken once, and the law's spec dataclass must have one field per key (named as the key
+    less its unit) and the law a density."""
+    if law.name in LAWS or law.name in PARAMETERS or law.name in CHOICES:
+        raise ValueError(f"material law {law.name!r}: the name is already taken")
+    keys = [split_unit(k.key)[0] for k in (*law.parameters, *law.choices)]
+    if sorted(keys) != sorted(f.name for f in fields(law.spec)) or DENSITY not in law.parameters:
+        raise ValueError(f"material law {law.name!r}: {law.spec.__name__} fields must be the keys "
+                         f"less their units ({', '.join(keys)}), {DENSITY.key} among them")
+    LAWS[law.name] = law
+    PARAMETERS[law.name] = law.parameters
+    CHOICES[law.name] = law.choices
+
+
+def validate(spec: Mapping[str, Any], key: str) -> tuple[Any, ViscoelasticSpec | None]:
     """Check a material mapping (``model``, the law's keys, optional ``viscoelastic``) and return
-    its law dataclass and viscoelastic dataclass (None when elastic), all in SI."""
+    its law's spec dataclass and the viscoelastic dataclass (None when elastic), all in SI."""
     if not isinstance(spec, Mapping):
         raise ValueError(f"{key} = {spec!r}: must be a mapping")
-    model = Choice("model", tuple(_LAW_SPECS), "material law").check(spec.get("model"),
-                                                                    f"{key}.model")
-    values = _section(spec, key, PARAMETERS[model], CHOICES[model],
+    model = Choice("model", tuple(LAWS), "material law").check(spec.get("model"), f"{key}.model")
+    law = LAWS[model]
+    values = _section(spec, key, law.parameters, law.choices,
                       extra=("model", "viscoelastic", *VARIANTS))
-    law = _LAW_SPECS[model](**{split_unit(k)[0]: v for k, v in values.items()})
+    law_spec = law.spec(**{split_unit(k)[0]: v for k, v in values.items()})
     visco = spec.get("viscoelastic")
-    return law, None if visco is None else _viscoelastic(visco, f"{key}.viscoelastic")
+    return law_spec, None if visco is None else _viscoelastic(visco, f"{key}.viscoelastic")
 
 
 def validate_variants(spec: Mapping[str, Any], key: str

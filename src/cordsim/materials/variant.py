@@ -1,10 +1,10 @@
-"""Effect variants: one composed kernel per base law that adds the gap study's effects.
+"""Effect variants: one composed kernel body, around any base law, that adds the gap study's effects.
 
 A material spec with any of the sub-mappings ``damage`` (:mod:`cordsim.materials.damage`),
 ``failure`` (:mod:`cordsim.materials.failure`) or ``drainage``
-(:mod:`cordsim.materials.poroviscous`) is built with the variant kernel of its law; without them
-it keeps the law's own kernels, so the baseline never pays for the variants. The variant kernel
-transforms the base law's PK2 split, in this order, and then runs the QLV recursion
+(:mod:`cordsim.materials.poroviscous`) is built with :class:`VariantParams`, for which the law's
+kernel compiles to the variant body; without them it keeps the bare law's or the QLV parameters,
+so the baseline never pays for the variants. The variant body transforms the base law's PK2 split, in this order, and then runs the QLV recursion
 (:func:`cordsim.materials.viscoelastic.qlv_update`, with zero Prony terms for an elastic law):
 
     split = law.pk2_split(elastic, F, shear_factor)
@@ -19,8 +19,8 @@ effect that is absent or at its off value has ``None`` parameters, and its step 
 at compile time (the ``@overload`` dispatch below): Numba compiles, and caches, one
 specialisation per combination in use, so an off part costs nothing and the result equals the
 base kernel's bit for bit (every step is inlined: a call layer costs ~1/3 of a law's time).
-Kernels are module-level ``point`` functions (:mod:`cordsim.materials.jit`), one per law,
-because Numba's disk cache never hits for closures over jitted functions.
+There is no variant kernel per law: each law's own kernel reaches :func:`variant_update` when its
+parameters are :class:`VariantParams` (:func:`cordsim.materials.law.contract`).
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ import numpy as np
 from numba import types
 from numba.extending import overload
 
-from cordsim.materials import damage, failure, linear_elastic, ogden, poroviscous, viscoelastic
-from cordsim.materials.jit import point
+from cordsim.materials import damage, failure, poroviscous, viscoelastic
+from cordsim.materials.jit import shared
 from cordsim.materials.params import ViscoelasticSpec
 from cordsim.materials.viscoelastic import QLVParams, qlv_update
 
@@ -111,7 +111,7 @@ def _drainage_impl(pv, state, q, dt, split):
     return impl
 
 
-@point
+@shared
 def variant_update(p, state, q, F, dt, split):
     """The variant contract kernel body around the law's PK2 ``split``; returns (sigma, c, w)."""
     split = _damage(p.damage, state, q, F, split, p.qlv.shear_factor)
@@ -119,23 +119,6 @@ def variant_update(p, state, q, F, dt, split):
     split = _drainage(p.drainage, state, q, dt, split)
     return qlv_update(p.qlv, state, q, F, dt, split)
 
-
-@point
-def ogden_kernel(p, state, q, F, dt):
-    """Contract kernel: Ogden law with effects (``p`` is VariantParams around OgdenParams)."""
-    return variant_update(p, state, q, F, dt,
-                          ogden.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
-
-
-@point
-def linear_elastic_kernel(p, state, q, F, dt):
-    """Contract kernel: St. Venant-Kirchhoff with effects (VariantParams around its params)."""
-    return variant_update(p, state, q, F, dt,
-                          linear_elastic.pk2_split(p.qlv.elastic, F, p.qlv.shear_factor))
-
-
-#: law name -> variant kernel
-KERNELS = {"ogden": ogden_kernel, "linear_elastic": linear_elastic_kernel}
 
 _ELASTIC = ViscoelasticSpec("overstress", (), ())  # zero Prony terms: the elastic law itself
 

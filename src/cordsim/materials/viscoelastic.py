@@ -26,7 +26,7 @@ import numpy as np
 from numba.extending import overload
 
 from cordsim.materials import vecmath
-from cordsim.materials.jit import point
+from cordsim.materials.jit import point, shared
 from cordsim.materials.kernel import wave_speed
 from cordsim.materials.params import ViscoelasticSpec
 from cordsim.materials.tensor import push_forward
@@ -124,7 +124,7 @@ def _prony_terms_impl(G, beta, H, q, dt, d, t):
     return impl
 
 
-@point
+@shared
 def qlv_update(p, state, q, F, dt, split):
     """The QLV contract kernel body around an elastic law: ``split`` is the output of the law's
     ``pk2_split(p.elastic, F, p.shear_factor)``; updates point ``q`` of ``state`` and returns

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from cordsim.io import atomic_path
+from cordsim.materials.moduli import bulk_from_shear
 from cordsim.mesh.model import Mesh
 from cordsim.units import si_mapping
 
@@ -105,7 +106,7 @@ def _ogden(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
         raise ValueError(f"write_keyword: material {name!r}: viscoelastic.reading = {reading!r}; "
                          "allowed: overstress, normalized")
     if reading == "normalized" and prony:
-        bulk = 2 * mu0 * (1 + nu) / (3 * (1 - 2 * nu))
+        bulk = bulk_from_shear(mu0, nu)
         mu_inf = (1.0 - sum(p["G"] for p in prony)) * mu
         mu0_inf = 0.5 * mu_inf * alpha
         mu, nu = mu_inf, (3 * bulk - 2 * mu0_inf) / (6 * bulk + 2 * mu0_inf)
