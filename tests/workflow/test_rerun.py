@@ -47,11 +47,13 @@ STUDY_RUNS = {"mesh": 3, "velocity": 3, "pia_ogden": 3, "pia_bare": 1, "pia_line
 STUDY_RELAX = {"mesh": 2, "velocity": 0, "pia_ogden": 2, "pia_bare": 1, "pia_linear": 1}
 STUDIES = {"study_richardson": 1, "study_table": 2, "study_figure": 3, "study_reproduction": 1}
 # The gap stage (smoke: impact pellets I and II, one candidate, two blind cases): its library
-# (the baseline, the candidate, the baseline again on the refinement mesh) and virtual
-# experiments read the cord and pia materials and the impact section, never indentation (smoke
-# has no indentation case)
+# (the baseline, the candidate, the baseline again on the refinement mesh), virtual experiments
+# and confirmation runs (each blind diagnosis's baseline and best candidate on both pellets)
+# read the cord and pia materials and the impact section, never indentation (smoke has no
+# indentation case)
 GAP = {"gap_library_run": 30, "gap_virtual": 2, "gap_emulator_check": 1, "gap_diagnose_blind": 2,
-       "gap_blind_summary": 1, "gap_paper": 1, "gap_discrimination": 1}
+       "gap_blind_summary": 1, "gap_paper": 1, "gap_discrimination": 1,
+       "gap_confirm_run": 8, "gap_confirm": 2}
 
 
 def runs(*groups, relax=True):

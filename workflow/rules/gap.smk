@@ -219,10 +219,84 @@ rule gap_diagnose_experimental:
         "../scripts/gap_diagnose.py"
 
 
+# The finite-element model as the judge of each blind diagnosis (cordsim.gap.confirm): its
+# baseline and best candidate simulated at their fitted values on every case of the data, on
+# the library's meshes; the gap before and after from those runs
+GAP_CASE_KEYS = [case.key for case in cases(GAP["cases"])]
+GAP_CONFIRM_RUNS = [f"{role}__{case}" for role in ("baseline", "candidate")
+                    for case in GAP_CASE_KEYS]
+GAP_LIBRARY_MESH = {channel: GAP["library"].get(f"{channel}_mesh")
+                    for channel in ("impact", "indentation")}
+
+
+rule gap_confirm_run:
+    input:
+        warmup=NUMBA_WARMUP,
+        mesh=lambda w: f"results/meshes/{GAP_LIBRARY_MESH[Case.from_key(w.case).channel]}.npz",
+        report="results/gap/blind/{bcase}/report/gap_report.json",
+    output:
+        "results/gap/blind/{bcase}/confirm/{role}__{case}.nc",
+    params:
+        impact=lambda w: GAP_IMPACT if w.case.startswith("impact_") else None,
+        indentation=lambda w: (config["indentation"] if w.case.startswith("indentation_")
+                               else None),
+        library=lambda w: run_settings(GAP["library"], [Case.from_key(w.case).channel]),
+        materials=GAP_MATERIALS,
+        nuisance=GAP["nuisance"],
+        source_hash=GAP_HASH,
+    wildcard_constraints:
+        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
+        role="baseline|candidate",
+        case="|".join(re.escape(key) for key in GAP_CASE_KEYS),
+    log:
+        "results/logs/gap/confirm/{bcase}/{role}__{case}.log",
+    benchmark:
+        "results/benchmarks/gap/confirm/{bcase}/{role}__{case}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=120,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_confirm_run.py"
+
+
+rule gap_confirm:
+    input:
+        experiment="results/gap/blind/{bcase}/experiment",
+        report="results/gap/blind/{bcase}/report/gap_report.json",
+        runs=[f"results/gap/blind/{{bcase}}/confirm/{run}.nc" for run in GAP_CONFIRM_RUNS],
+        library=GAP_LIBRARY_NC,
+    output:
+        "results/gap/blind/{bcase}/report/fe_confirmation.json",
+    params:
+        experiment_dir=lambda w: f"results/gap/blind/{w.bcase}/experiment",
+        split_compression=GAP["diagnosis"]["split_compression"],
+        nuisance=GAP["nuisance"],
+        emulator=emulator_options(GAP["library"]),
+    wildcard_constraints:
+        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
+    log:
+        "results/logs/gap/confirm/{bcase}.log",
+    benchmark:
+        "results/benchmarks/gap/confirm/{bcase}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_confirm.py"
+
+
 rule gap_blind_summary:
     input:
         reports=[f"results/gap/blind/{name}/report/gap_report.json" for name in sorted(GAP_BLIND)],
         truths=[f"results/gap/blind/{name}/truth/truth.json" for name in sorted(GAP_BLIND)],
+        confirmations=[f"results/gap/blind/{name}/report/fe_confirmation.json"
+                       for name in sorted(GAP_BLIND)],
     output:
         table="results/tables/gap_blind.csv",
         confusion="results/tables/gap_blind_confusion.csv",

@@ -48,8 +48,11 @@ def _pair(name: str) -> str:
     return "+".join(sorted(name.split("+"))) if name not in (BASELINE, "unexplained") else name
 
 
-def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any]) -> dict[str, Any]:
-    """One row of the suite's table."""
+def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any],
+               confirmation: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """One row of the suite's table; with the finite-element ``confirmation`` of its
+    diagnosis (:func:`cordsim.gap.confirm.confirmation`) also the gaps from those runs
+    (``fe_*``) and the held-out shrinkage they give."""
     cls, expected = truth_class(truth["effects"])
     cause = _pair(report["cause"])
     outcome = point_outcome(cls, expected, cause)
@@ -61,6 +64,12 @@ def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any]) -
            "gap_held_out_before": s["before"].get("held_out", {}).get("total_rel_rms", np.nan),
            "gap_held_out_after": s["after"].get("held_out", {}).get("total_rel_rms", np.nan),
            "source": "virtual"}
+    if confirmation is not None:
+        for part in ("calibration", "held_out"):
+            c = confirmation.get(part, {})
+            row[f"fe_gap_{part}_before"] = c.get("before", np.nan)
+            row[f"fe_gap_{part}_after"] = c.get("after", np.nan)
+        row["fe_held_out_shrinkage"] = confirmation.get("held_out", {}).get("shrinkage", np.nan)
     if "answer" in report:
         row.update({"answer": _pair(report["answer"]), "answer_probability": report["probability"],
                     "answer_outcome": answer_outcome(cls, expected, report["answer"]),
@@ -150,8 +159,11 @@ def figure(df: pd.DataFrame):
     a1.set(xlabel="diagnosed cause", ylabel="expected (withheld truth)",
            title=f"{(df.outcome == 'correct').sum()} of {len(df)} correct")
     x = np.arange(len(df))
-    a2.bar(x - 0.2, df.gap_held_out_before, 0.4, label="baseline")
-    a2.bar(x + 0.2, df.gap_held_out_after, 0.4, label="with the chosen model")
+    a2.bar(x - 0.2, df.gap_held_out_before, 0.4, label="baseline (emulated)")
+    a2.bar(x + 0.2, df.gap_held_out_after, 0.4, label="with the chosen model (emulated)")
+    if "fe_gap_held_out_before" in df:
+        a2.plot(x - 0.2, df.fe_gap_held_out_before, "kv", ms=4, label="baseline (FE runs)")
+        a2.plot(x + 0.2, df.fe_gap_held_out_after, "k^", ms=4, label="chosen model (FE runs)")
     a2.set_xticks(x, df.case, rotation=60, ha="right", fontsize=7)
     a2.set(ylabel="held-out gap (relative RMS)", title="shrinkage on held-out trials")
     a2.legend(fontsize=7)

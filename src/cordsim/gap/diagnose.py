@@ -39,7 +39,9 @@
   on the calibration and the held-out trials (other cases, never used in fitting the effect:
   the effect parameters are the calibration fit's; each held-out case's nuisances -- impact
   velocity, friction, cross-section, properties of its specimens -- and timing offsets are
-  refitted, for the baseline and the candidate alike).
+  refitted, for the baseline and the candidate alike);
+* ``fitted``: per case, the baseline's and the best candidate's values there and the trials'
+  timing offsets: what :mod:`cordsim.gap.confirm` simulates to check the shrinkage.
 
 Every model carries the library's discretisation mode where the library has one
 (:mod:`cordsim.gap.fit`), so the library mesh's own error is not read as a gap.
@@ -365,6 +367,12 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         "alternatives": alternatives(chosen, ranking, settings.bic_margin),
         "shrinkage": shrink,
         "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
+        # per case, the values each of the two models was fitted (or refitted) to there, and
+        # the trials' timing offsets: what cordsim.gap.confirm simulates
+        "fitted": {m: {"values": {c: f.values_for(c) for c in sorted({t.case.key for t in
+                                                                       trials})},
+                       "taus": f.taus} for m, f in ((space.BASELINE, base_fit),
+                                                    (chosen, chosen_fit))},
         "settings": {**asdict(settings), "tau_max_s": settings.tau_max},
         "_curves": _curves(trials, {space.BASELINE: (preds[space.BASELINE], base_fit),
                                     chosen: (preds[chosen], chosen_fit)}),

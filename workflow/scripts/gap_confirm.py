@@ -1,0 +1,27 @@
+"""A blind diagnosis's gap before and after from finite-element runs at the fitted values
+(cordsim.gap.confirm): results/gap/blind/<case>/report/fe_confirmation.json."""
+
+import json
+from pathlib import Path
+
+from cordsim.gap.confirm import confirmation
+from cordsim.gap.diagnose import emulators_from_library
+from cordsim.gap.pipeline import read_library
+from cordsim.gap.space import REFINED
+from cordsim.gap.trials import read_experiment
+from cordsim.io import read_netcdf, script_logging, write_json
+
+log = script_logging(snakemake.log[0])
+p = snakemake.params
+with open(snakemake.input.report) as fh:
+    report = json.load(fh)
+runs = {tuple(Path(f).stem.split("__")): read_netcdf(f) for f in snakemake.input.runs}
+curves = {key: (ds.x.values, ds.y.values) for key, ds in runs.items()}
+ems, _ = emulators_from_library(read_library(snakemake.input.library),
+                                {k: tuple(v) for k, v in p.nuisance.items()}, **p.emulator)
+modes = {case: em for (effect, case), em in ems.items() if effect == REFINED}
+out = confirmation(read_experiment(p.experiment_dir), report, curves, modes,
+                   p.split_compression)
+write_json(out, snakemake.output[0])
+log.info("%s: %s", out["model"], {k: v for k, v in out.items() if k in ("calibration",
+                                                                         "held_out")})
