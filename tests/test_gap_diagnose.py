@@ -506,3 +506,21 @@ def test_per_channel_decision_reads_the_gap_where_it_lies():
     a, b = (diagnose(impact_only, ems, dataclasses.replace(one, gap_decision=d))
             for d in ("pooled", "per_channel"))
     assert a["cause"] == b["cause"] and a["ranking"] == b["ranking"]
+
+
+def test_the_report_gives_the_papers_numbers_before_and_after(ems):
+    """The Markdown report's last table: per pellet, the experiment's unloading duration and the
+    two models' (ms, share of the experiment's), the maximum deformation (mm) and CORA, from the
+    report's case metrics."""
+    rep = diagnose(trials_from({**NOMINAL, "cord_damage.softening": 0.4},
+                               np.random.default_rng(0)), ems, settings())
+    text = gap_report.markdown(rep).split("## In the paper's terms (baseline -> cord_damage")[1]
+    rows = [ln for ln in text.splitlines() if ln.startswith("| impact_")]
+    assert [r.split(" | ")[0] for r in rows] == ["| impact_I", "| impact_II"]
+    b, a = rep["where"]["cases"]["impact_II"], rep["after"]["cases"]["impact_II"]
+    exp = b["unloading_duration_experiment_s"]
+    cells = rows[1].split(" | ")
+    assert cells[1] == f"{1e3 * exp:.3g}"
+    assert cells[3] == (f"{1e3 * a['unloading_duration_model_s']:.2f} "
+                        f"({100 * a['unloading_duration_model_s'] / exp:.0f}%)")
+    assert cells[4] == f"{1e3 * b['peak_experiment']:.3f}"

@@ -92,7 +92,39 @@ def markdown(report: Mapping[str, Any]) -> str:
             for ph, v in c["phases"].items():
                 after = a["channels"][ch]["phases"][ph]["rel_rms"]
                 lines.append(f"| {which} | {ch} {ph} | {v['rel_rms']:.4f} | {after:.4f} |")
+    lines += _paper_terms(report)
     return "\n".join(lines) + "\n"
+
+
+def _paper_terms(report: Mapping[str, Any]) -> list[str]:
+    """Per impact case, the numbers the paper compares (its unloading duration, the maximum
+    deformation, CORA) for the experiment, the fitted baseline and the best candidate (means
+    over the case's trials)."""
+    before, after = report["where"]["cases"], report["after"]["cases"]
+    impact = [c for c in before if c.startswith("impact_")]
+    if not impact:
+        return []
+    model = report["shrinkage"]["model"]
+    lines = ["", f"## In the paper's terms (baseline -> {model}, means over each case's "
+             "trials)", "",
+             "| case | unloading, experiment (ms) | baseline (ms, % of exp.) | "
+             f"{model} (ms, % of exp.) | max. deformation, experiment (mm) | baseline (mm) | "
+             f"{model} (mm) | CORA baseline -> {model} |", "|---|---|---|---|---|---|---|---|"]
+
+    def pct(m: Mapping[str, Any], exp: float | None) -> str:
+        t = m["unloading_duration_model_s"]
+        if t is None or not exp:
+            return "-"
+        return f"{1e3 * t:.2f} ({100 * t / exp:.0f}%)"
+
+    for case in impact:
+        b, a = before[case], after[case]
+        exp = b["unloading_duration_experiment_s"]
+        lines.append(f"| {case} | {_f(None if exp is None else 1e3 * exp)} | {pct(b, exp)} | "
+                     f"{pct(a, exp)} | {1e3 * b['peak_experiment']:.3f} | "
+                     f"{1e3 * b['peak_model']:.3f} | {1e3 * a['peak_model']:.3f} | "
+                     f"{_f(b['cora'])} -> {_f(a['cora'])} |")
+    return lines
 
 
 def _answer_lines(report: Mapping[str, Any]) -> list[str]:
