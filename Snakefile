@@ -3,7 +3,14 @@
 
 from snakemake.utils import min_version
 
+from cordsim.config import check_yaml_syntax
+
 min_version("9.0")
+
+# a YAML syntax error in the default configuration, named by file, line and column (Snakemake's
+# own message names neither; an overlay's is Snakemake's, read before this file:
+# `cordsim check-config FILE` names it)
+check_yaml_syntax("config/config.yaml")
 
 
 configfile: "config/config.yaml"

@@ -1,6 +1,8 @@
 """The checks the workflow runs as the Snakefile is read (workflow/rules/common.smk): a bad
 configuration or command line stops `snakemake -n` before the DAG, with one line that names it."""
 
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -36,3 +38,23 @@ def test_zero_threads_for_a_rule_stops_before_any_job():
     rc, text = dry_run("--set-threads", "impact_run=0")
     assert rc != 0 and "--set-threads impact_run=0: a rule needs threads >= 1" in text
     assert "Building DAG" not in text
+
+
+def test_yaml_syntax_error_in_the_default_configuration_names_file_and_line(tmp_path):
+    """config/config.yaml broken in a copy of the workflow: one line with the file, the line
+    and column of the error, before the DAG (Snakemake's own message names neither)."""
+    for name in ("Snakefile", "workflow", "config", "data"):
+        copy = shutil.copytree if (ROOT / name).is_dir() else shutil.copy
+        copy(ROOT / name, tmp_path / name)
+    cfg = tmp_path / "config" / "config.yaml"
+    text = cfg.read_text()
+    cfg.write_text(text.replace(text[text.index("  cord:"):text.index("\n", text.index(
+        "  cord:"))], "  cord: [", 1))
+    out = subprocess.run([sys.executable, "-m", "snakemake", "-n"], cwd=tmp_path,
+                         capture_output=True, text=True)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0 and "Building DAG" not in text
+    # where the parser stops: two lines on, the first key that cannot follow in the list
+    line = cfg.read_text().splitlines().index("  cord: [") + 1 + 2
+    assert re.search(rf"config/config\.yaml: YAML syntax error at line {line}, column \d+: "
+                     r"expected ',' or '\]'", text), text

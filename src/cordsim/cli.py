@@ -33,6 +33,7 @@ from typing import Any
 
 import yaml
 
+from cordsim.config import yaml_syntax_error
 from cordsim.solver.errors import SimulationError
 from cordsim.units import si_mapping
 
@@ -312,15 +313,6 @@ def _cmd_virtual(args: argparse.Namespace) -> int:
     return 0
 
 
-def _yaml_error(err: yaml.YAMLError) -> str:
-    """A YAML syntax error in one line: file, line, column and the problem."""
-    mark, problem = getattr(err, "problem_mark", None), getattr(err, "problem", None)
-    if mark is None or problem is None:
-        return "YAML error: " + " ".join(str(err).split())
-    return f"{mark.name}: YAML syntax error at line {mark.line + 1}, column {mark.column + 1}: " \
-           f"{problem}"
-
-
 def _reported(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
     """A handler whose user errors (a bad value, a YAML syntax error, a file that cannot be
     read) become one line and exit status 2, and whose failed simulation one line and exit
@@ -335,7 +327,7 @@ def _reported(handler: Callable[[argparse.Namespace], int]) -> Callable[[argpars
         except SimulationError as err:
             return fail(args, f"the simulation failed: {err}", 1)
         except yaml.YAMLError as err:
-            return fail(args, _yaml_error(err))
+            return fail(args, yaml_syntax_error(err))
         except OSError as err:
             return fail(args, f"{err.filename}: {err.strerror}" if err.filename else str(err))
         except ValueError as err:

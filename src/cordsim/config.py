@@ -24,6 +24,25 @@ class ConfigError(ValueError):
     """A configuration value is outside its allowed range, of the wrong type, or unknown."""
 
 
+def yaml_syntax_error(err: yaml.YAMLError) -> str:
+    """A YAML syntax error in one line: file, line, column and the problem."""
+    mark, problem = getattr(err, "problem_mark", None), getattr(err, "problem", None)
+    if mark is None or problem is None:
+        return "YAML error: " + " ".join(str(err).split())
+    return f"{mark.name}: YAML syntax error at line {mark.line + 1}, column {mark.column + 1}: " \
+           f"{problem}"
+
+
+def check_yaml_syntax(path: str | Path) -> None:
+    """Raise :class:`ConfigError` naming file, line and column if ``path`` is not valid YAML
+    (Snakemake's own message for a configuration file names neither)."""
+    with open(path) as fh:
+        try:
+            yaml.safe_load(fh)
+        except yaml.YAMLError as err:
+            raise ConfigError(yaml_syntax_error(err)) from None
+
+
 def load_schema(path: str | Path) -> dict[str, Any]:
     """Read a YAML or JSON schema file."""
     with open(path) as fh:
