@@ -30,6 +30,11 @@ GAP_CHANNELS = sorted({case.channel for case in cases(GAP["cases"])})
 # the impact section as the gap runs read it: without the field output step (they take no frames)
 GAP_IMPACT = {k: v for k, v in config["impact"].items() if k != "field_output_interval_us"}
 
+# a blind case's name, in every rule that has one (the Snakemake catalog's global constraint)
+wildcard_constraints:
+    bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
+
+
 if GAP["enabled"]:
     STAGE_TARGETS.extend([
         "results/tables/gap_emulator.csv",
@@ -149,8 +154,6 @@ rule gap_virtual:
         library=run_settings(GAP["library"], GAP_CHANNELS),
         materials=GAP_MATERIALS,
         source_hash=GAP_HASH,
-    wildcard_constraints:
-        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
     log:
         "results/logs/gap/virtual/{bcase}.log",
     benchmark:
@@ -179,8 +182,6 @@ rule gap_diagnose_blind:
     params:
         experiment_dir=lambda w: f"results/gap/blind/{w.bcase}/experiment",
         **GAP_DIAGNOSIS_PARAMS,
-    wildcard_constraints:
-        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
     log:
         "results/logs/gap/diagnose/{bcase}.log",
     benchmark:
@@ -245,7 +246,6 @@ rule gap_confirm_run:
         nuisance=GAP["nuisance"],
         source_hash=GAP_HASH,
     wildcard_constraints:
-        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
         role="baseline|candidate",
         case="|".join(re.escape(key) for key in GAP_CASE_KEYS),
     log:
@@ -275,8 +275,6 @@ rule gap_confirm:
         split_compression=GAP["diagnosis"]["split_compression"],
         nuisance=GAP["nuisance"],
         emulator=emulator_options(GAP["library"]),
-    wildcard_constraints:
-        bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
     log:
         "results/logs/gap/confirm/{bcase}.log",
     benchmark:
