@@ -2,11 +2,10 @@
 
 Marked ``slurm`` and deselected from the plain ``pytest`` run; ``tests/slurm/run.sh`` starts a
 single-node SLURM (``tests/slurm/start_slurm.sh``) and runs this module (~50 min on 2 busy
-cores: 109 sbatch jobs; docs/cluster.md). It skips only where
-there is no scheduler (no ``sinfo``). ``SMOKE_DIR``, if it names a completed local smoke run,
-adds a bit-for-bit comparison of the two runs' results (``tests/smoke_digest.py``);
-``CORDSIM_SLURM_DIR`` (a directory that does not exist yet) keeps the run there instead of in a
-temporary one.
+cores: 109 sbatch jobs; docs/cluster.md). It skips only where there is no scheduler (no
+``sinfo``). ``SMOKE_DIR``, if it names a completed local smoke run, adds a bit-for-bit
+comparison of the two runs' results (``tests/smoke_digest.py``); ``CORDSIM_SLURM_DIR`` (a
+directory that does not exist yet) keeps the run there instead of in a temporary one.
 """
 
 from __future__ import annotations
