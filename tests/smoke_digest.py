@@ -45,8 +45,9 @@ VOLATILE_ATTRS = frozenset({
     "wall_time_s", "total_wall_time_s", "relax_wall_time_s", "ns_per_element_cycle",
     "ns_per_element_update",
 })
-#: CSV columns of the same kind (the runs table copies a run's wall times)
-VOLATILE_COLUMNS = VOLATILE_ATTRS
+#: CSV columns of the same kind (the runs table copies a run's wall times, the Richardson table
+#: those of its three meshes)
+VOLATILE_COLUMNS = VOLATILE_ATTRS | {"wall_time_s1", "wall_time_s2", "wall_time_s3"}
 SUFFIXES = (".nc", ".csv")
 
 

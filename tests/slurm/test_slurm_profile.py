@@ -27,8 +27,6 @@ SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 KEY_OUTPUTS = ("results/report.html", "results/tables/reproduction.csv",
                "results/tables/impact_runs.csv", "results/tables/table1.csv")
 SUBMITTED = re.compile(r"Job (\d+) has been submitted with SLURM jobid (\d+) \(log: (.+)\)\.")
-#: wall clock that tests/smoke_digest.py does not leave out: the Richardson table's run times
-WALL_CLOCK = re.compile(r": col:wall_time_s\d+ differs$")
 
 
 def _sinfo(fmt: str) -> list[str]:
@@ -104,8 +102,5 @@ def test_results_equal_a_local_smoke_run(slurm_run, tmp_path):
                    check=True, capture_output=True)
     cmp = subprocess.run([sys.executable, digest, "compare", work / "results",
                           tmp_path / "local.json"], capture_output=True, text=True)
-    assert cmp.returncode in (0, 1), cmp.stderr
-    lines = cmp.stdout.splitlines()
-    assert lines and lines[-1].startswith("compared "), cmp.stdout[-2000:]
-    differences = [line for line in lines[:-1] if not WALL_CLOCK.search(line)]
-    assert not differences, "\n".join(differences[:50])
+    assert cmp.returncode == 0 and cmp.stdout.rstrip().endswith("no difference"), \
+        cmp.stdout[-4000:] + cmp.stderr
