@@ -9,10 +9,11 @@ import os
 import re
 
 from cordsim.experimental import find_files
+from cordsim.gap.confirm import ROLES as GAP_CONFIRM_ROLES
 from cordsim.gap.library import plan as gap_plan
 from cordsim.gap.library import Case, cases, run_settings
 from cordsim.gap.pipeline import emulator_options
-from cordsim.gap.space import BASELINE
+from cordsim.gap.space import BASELINE, REFINED
 
 GAP = config["gap"]
 GAP_PLAN = gap_plan(GAP, [BASELINE, *GAP["candidates"]])
@@ -224,8 +225,10 @@ rule gap_diagnose_experimental:
 # baseline and best candidate simulated at their fitted values on every case of the data, on
 # the library's meshes; the gap before and after from those runs
 GAP_CASE_KEYS = [case.key for case in cases(GAP["cases"])]
-GAP_CONFIRM_RUNS = [f"{role}__{case}" for role in ("baseline", "candidate")
-                    for case in GAP_CASE_KEYS]
+GAP_CONFIRM_RUNS = [f"{role}__{case}" for role in GAP_CONFIRM_ROLES for case in GAP_CASE_KEYS]
+# the library runs the discretisation mode is emulated from (the baseline and its refinement)
+GAP_MODE_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)
+               if GAP_PLAN[run]["effect"] in (BASELINE, REFINED)]
 GAP_LIBRARY_MESH = {channel: GAP["library"].get(f"{channel}_mesh")
                     for channel in ("impact", "indentation")}
 
@@ -246,7 +249,7 @@ rule gap_confirm_run:
         nuisance=GAP["nuisance"],
         source_hash=GAP_HASH,
     wildcard_constraints:
-        role="baseline|candidate",
+        role="|".join(GAP_CONFIRM_ROLES),
         case="|".join(re.escape(key) for key in GAP_CASE_KEYS),
     log:
         "results/logs/gap/confirm/{bcase}/{role}__{case}.log",
@@ -267,7 +270,7 @@ rule gap_confirm:
         experiment="results/gap/blind/{bcase}/experiment",
         report="results/gap/blind/{bcase}/report/gap_report.json",
         runs=[f"results/gap/blind/{{bcase}}/confirm/{run}.nc" for run in GAP_CONFIRM_RUNS],
-        library=GAP_LIBRARY_NC,
+        mode_runs=GAP_MODE_NC,
     output:
         "results/gap/blind/{bcase}/report/fe_confirmation.json",
     params:

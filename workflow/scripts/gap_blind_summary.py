@@ -1,6 +1,6 @@
 """The blind suite scored against the withheld truths: results/tables/gap_blind.csv (with the
-gaps from the finite-element confirmation runs), its confusion table, its outcome against gap_threshold and results/figures/gap_blind.{png,pdf}
-(virtual data)."""
+gaps from the finite-element confirmation runs), its confusion table, its outcome against
+gap_threshold and results/figures/gap_blind.{png,pdf} (virtual data)."""
 
 import json
 

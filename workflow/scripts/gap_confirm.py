@@ -7,7 +7,7 @@ from pathlib import Path
 from cordsim.gap.confirm import confirmation
 from cordsim.gap.diagnose import emulators_from_library
 from cordsim.gap.pipeline import read_library
-from cordsim.gap.space import REFINED
+from cordsim.gap.space import REFINED, nuisance_bounds
 from cordsim.gap.trials import read_experiment
 from cordsim.io import read_netcdf, script_logging, write_json
 
@@ -17,8 +17,8 @@ with open(snakemake.input.report) as fh:
     report = json.load(fh)
 runs = {tuple(Path(f).stem.split("__")): read_netcdf(f) for f in snakemake.input.runs}
 curves = {key: (ds.x.values, ds.y.values) for key, ds in runs.items()}
-ems, _ = emulators_from_library(read_library(snakemake.input.library),
-                                {k: tuple(v) for k, v in p.nuisance.items()}, **p.emulator)
+ems, _ = emulators_from_library(read_library(snakemake.input.mode_runs),
+                                nuisance_bounds(p.nuisance), **p.emulator)
 modes = {case: em for (effect, case), em in ems.items() if effect == REFINED}
 out = confirmation(read_experiment(p.experiment_dir), report, curves, modes,
                    p.split_compression)

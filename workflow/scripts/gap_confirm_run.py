@@ -7,6 +7,7 @@ import numba
 
 from cordsim.gap.confirm import model_of, run_point
 from cordsim.gap.library import Case, run_case
+from cordsim.gap.space import nuisance_bounds
 from cordsim.io import script_logging, write_netcdf
 from cordsim.mesh import load
 
@@ -15,7 +16,7 @@ numba.set_num_threads(snakemake.threads)
 p, w = snakemake.params, snakemake.wildcards
 with open(snakemake.input.report) as fh:
     report = json.load(fh)
-point = run_point(report, w.role, w.case, {k: tuple(v) for k, v in p.nuisance.items()})
+point = run_point(report, w.role, w.case, nuisance_bounds(p.nuisance))
 ds = run_case(Case.from_key(w.case), load(snakemake.input.mesh), p.materials, point, p.impact,
               p.indentation, p.library)
 ds.attrs.update(role=w.role, model=model_of(report, w.role), source_hash=p.source_hash,

@@ -93,6 +93,7 @@ def confirmation(trials: Sequence[Trial], report: Mapping[str, Any],
             res[role].update(residuals(runs, group, fitted_values(report, role, case), taus))
     out: dict[str, Any] = {"model": report["best_candidate"],
                            "source": "virtual (finite-element runs at the fitted values)"}
+    emulated = report["shrinkage"]
     for part, keys in (("calibration", report["calibration_cases"]),
                        ("held_out", report["held_out_cases"])):
         sel = [t for t in trials if t.case.key in keys]
@@ -100,7 +101,6 @@ def confirmation(trials: Sequence[Trial], report: Mapping[str, Any],
             continue
         before, after = (gap_split(sel, res[role], split_compression)["total_rel_rms"]
                          for role in ROLES)
-        emulated = report["shrinkage"]
         out[part] = {"before": before, "after": after,
                      "shrinkage": 1.0 - after / before if before > 0 else float("nan"),
                      "emulated_before": emulated["before"][part]["total_rel_rms"],
