@@ -4,6 +4,7 @@
 from snakemake.utils import min_version
 
 from cordsim.config import check_yaml_syntax
+from cordsim.run_estimate import load_costs, summary
 
 min_version("9.0")
 
@@ -26,6 +27,13 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/gap.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
+
+
+# what this run will do and about how long it will take, before its first job
+onstart:
+    print(summary(((job.rule.name, str(job.wildcards_dict.get("run", "")))
+                   for job in workflow.dag.needrun_jobs()),
+                  load_costs("workflow/job_costs.csv"), workflow.cores), flush=True)
 
 
 rule all:

@@ -1,0 +1,51 @@
+"""The start-of-run estimate (cordsim.run_estimate): each measured row costs the runs it is
+written for, the total is the jobs' thread time over the cores, and the table names real rules."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from cordsim.run_estimate import SMALL_JOB_S, job_cost, load_costs, summary
+
+ROOT = Path(__file__).resolve().parents[1]
+COSTS = load_costs(ROOT / "workflow" / "job_costs.csv")
+
+
+@pytest.mark.parametrize("rule, run, expected", [
+    ("impact_run", "III_mesh_h0.2", (2900.0, 2)),
+    ("impact_run", "I_mesh_h0.4", (750.0, 1)),
+    ("impact_run", "I_pia_t0", (62.0, 1)),          # the bare cord, not the 0.13 mm pia
+    ("impact_run", "I_pia_t0.13", (260.0, 1)),
+    ("impact_run", "II_velocity_max", (260.0, 1)),
+    ("impact_run", "II_overstress", (630.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r0.5_dt40us", (930.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r5", (460.0, 1)),
+    ("indentation_run", "indentation_h0.8_t0.13_quarter_overstress_r50", (40.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r50", (160.0, 1)),
+    ("fig7", "", (SMALL_JOB_S, 1)),
+])
+def test_each_run_gets_its_rows_cost(rule, run, expected):
+    assert job_cost(COSTS, rule, run) == expected
+
+
+def test_summary_is_thread_time_over_cores():
+    """Three 0.2 mm runs (2 x 2900 thread-s each), six validation runs (630 s) and 10 small
+    jobs (5 s): 17,400 + 3,780 + 50 = 21,230 thread-s, over 2 cores 10,615 s = 2 h 57 min; a
+    rule under a minute of thread time is counted among the short jobs."""
+    jobs = ([("impact_run", f"{p}_mesh_h0.2") for p in ("I", "II", "III")]
+            + [("impact_run", f"{p}_{r}") for p in ("I", "II", "III")
+               for r in ("overstress", "normalized")] + [("fig7", "")] * 10)
+    text = summary(jobs, COSTS, 2)
+    assert text.startswith("This run: 19 jobs, about 2 h 57 min with 2 cores")
+    assert "  impact_run: 9 jobs, about 5 h 53 min of thread time" in text
+    assert text.endswith("and 10 short jobs of 1 rule")
+
+
+def test_the_table_names_rules_of_the_workflow():
+    rules = set()
+    for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:
+        rules |= set(re.findall(r"^(?:local)?rule (\w+):", path.read_text(), re.M))
+    assert {c.rule for c in COSTS} <= rules
