@@ -51,13 +51,35 @@ def test_paper_gap_consistency_on_the_analytic_library():
     ems = library(["none", "cord_damage", "rate_extension"])
     goal = paper_gap.targets()
     assert goal["unloading_ratio"] == pytest.approx(2.5)
-    rows = {r["candidate"]: r for r in paper_gap.assess(ems, ["cord_damage", "rate_extension"],
+    rows = {r["model"]: r for r in paper_gap.assess(ems, ["cord_damage", "rate_extension"],
                                                         NOMINAL, goal, n_search=64)}
     assert rows["cord_damage"]["consistent"]
     assert rows["cord_damage"]["parameters"]["cord_damage.softening"] > 0.4
     assert not rows["rate_extension"]["consistent"]
     assert abs(rows["rate_extension"]["unloading_ratio"] - 1.0) < 0.2
     assert np.isnan(rows["cord_damage"]["indentation_force_ratio_above_split"])
+
+
+def test_paper_gap_asks_a_pair_by_superposition():
+    """A pair's row searches both effects' parameters at once and predicts by first-order
+    superposition, y_a + y_b - y_0, as the diagnosis does: its reported unloading ratio is
+    the one of that sum at its reported values."""
+    ems = library(["none", "cord_damage", "rate_extension"])
+    goal = paper_gap.targets()
+    (pair,) = paper_gap.assess(ems, ["cord_damage+rate_extension"], NOMINAL, goal, n_search=64)
+    assert pair["model"] == "cord_damage+rate_extension"
+    keys = {d.key for e in ("cord_damage", "rate_extension")
+            for d in ems[(e, "impact_I")].dims if "." in d.key}
+    assert set(pair["parameters"]) == keys
+    vals = {**NOMINAL, **pair["parameters"]}
+    ratios = []
+    for case in ("impact_I", "impact_II"):
+        y0 = ems[("none", case)].predict(NOMINAL)
+        y = (ems[("cord_damage", case)].predict(vals) + ems[("rate_extension", case)].predict(vals)
+             - ems[("none", case)].predict(vals))
+        x = ems[("none", case)].x
+        ratios.append(paper_gap.unloading(x, y) / paper_gap.unloading(x, y0))
+    assert pair["unloading_ratio"] == pytest.approx(np.mean(ratios), rel=1e-12)
 
 
 def test_paper_gap_reads_the_indentation_curve_only_over_the_experiments_range():

@@ -509,9 +509,10 @@ def test_per_channel_decision_reads_the_gap_where_it_lies():
 
 
 def test_the_report_gives_the_papers_numbers_before_and_after(ems):
-    """The Markdown report's last table: per pellet, the experiment's unloading duration and the
-    two models' (ms, share of the experiment's), the maximum deformation (mm) and CORA, from the
-    report's case metrics."""
+    """The Markdown report's last table: per pellet, the number of trials, the experiment's
+    unloading duration and the two models' (ms, share of the experiment's), the maximum
+    deformation (mm) and CORA, from the report's case metrics, each mean with the half-width of
+    its 95% interval over the two trials."""
     rep = diagnose(trials_from({**NOMINAL, "cord_damage.softening": 0.4},
                                np.random.default_rng(0)), ems, settings())
     text = gap_report.markdown(rep).split("## In the paper's terms (baseline -> cord_damage")[1]
@@ -519,8 +520,22 @@ def test_the_report_gives_the_papers_numbers_before_and_after(ems):
     assert [r.split(" | ")[0] for r in rows] == ["| impact_I", "| impact_II"]
     b, a = rep["where"]["cases"]["impact_II"], rep["after"]["cases"]["impact_II"]
     exp = b["unloading_duration_experiment_s"]
+    ci_b, ci_a = b["ci95"], a["ci95"]
     cells = rows[1].split(" | ")
-    assert cells[1] == f"{1e3 * exp:.3g}"
-    assert cells[3] == (f"{1e3 * a['unloading_duration_model_s']:.2f} "
+    assert cells[1] == "2"
+    assert cells[2] == f"{1e3 * exp:.2f} +- {1e3 * ci_b['unloading_duration_experiment_s']:.2f}"
+    assert cells[4] == (f"{1e3 * a['unloading_duration_model_s']:.2f} +- "
+                        f"{1e3 * ci_a['unloading_duration_model_s']:.2f} "
                         f"({100 * a['unloading_duration_model_s'] / exp:.0f}%)")
-    assert cells[4] == f"{1e3 * b['peak_experiment']:.3f}"
+    assert cells[5] == f"{1e3 * b['peak_experiment']:.3f} +- {1e3 * ci_b['peak_experiment']:.3f}"
+    # the two trials differ only by their noise: the experiment's peak interval is of its size
+    assert 0 < ci_b["peak_experiment"] < 1e-4
+
+
+def test_mean_interval_is_students_t_over_the_finite_values():
+    """Half-width t(0.975, n - 1) s / sqrt(n): for 1, 2, 3 (s = 1) 4.3027 / sqrt(3); NaN
+    entries are left out, and one finite value gives no interval."""
+    from cordsim.gap.where import mean_interval
+    assert mean_interval([1.0, 2.0, 3.0, float("nan")]) == pytest.approx(4.302653 / np.sqrt(3),
+                                                                          rel=1e-6)
+    assert mean_interval([1.0, float("nan")]) is None

@@ -16,7 +16,7 @@ p = snakemake.params
 nuisance = {k: tuple(v) for k, v in p.nuisance.items()}
 library = read_library(snakemake.input.library)
 ems, _ = emulators_from_library(library, nuisance, **p.emulator)
-rows = paper_gap.assess(ems, p.candidates, fixed_nuisances(nuisance),
+rows = paper_gap.assess(ems, p.models, fixed_nuisances(nuisance),
                         paper_gap.targets(Path(snakemake.input.paper).parent), p.n_search,
                         p.seed, p.ratio_tolerance, p.split_compression, p.force_tolerance,
                         p.max_compression)
@@ -24,4 +24,4 @@ df = pd.DataFrame([{**{k: v for k, v in r.items() if k != "parameters"},
                     "parameters": ";".join(f"{k}={v:.4g}" for k, v in r["parameters"].items())}
                    for r in rows])
 write_csv(df, snakemake.output[0])
-log.info("consistent with the reported gap: %s", list(df.candidate[df.consistent]))
+log.info("consistent with the reported gap: %s", list(df.model[df.consistent]))

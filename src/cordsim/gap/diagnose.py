@@ -67,7 +67,8 @@ from cordsim.gap import emulator, space
 from cordsim.gap.answer import decide_answer, mechanism_probabilities
 from cordsim.gap.decision import (alternatives, applied_threshold, case_weights, judge, model_error,
                                   model_probabilities, noise_floor, noise_level, parsimonious)
-from cordsim.gap.fit import FitResult, Predictor, fit_model, model_for, refit_specimens
+from cordsim.gap.fit import (FitResult, Predictor, fit_model, model_for, model_names,
+                             refit_specimens)
 from cordsim.gap.library import Case, load_runs
 from cordsim.gap.trials import Trial
 from cordsim.gap.where import case_metrics, gap_split, model_at
@@ -217,13 +218,6 @@ def _mode(refined: Mapping[str, Any], base: Mapping[str, Any] | None, case: str,
     return {**refined, "Y": refined["Y"] - base["Y"]}
 
 
-def _model_names(settings: DiagnosisSettings) -> list[str]:
-    names = [space.BASELINE, *settings.candidates]
-    if settings.pairs:
-        names += [f"{a}+{b}" for a, b in itertools.combinations(settings.candidates, 2)]
-    return names
-
-
 def _ident(fit: FitResult) -> dict[str, Any]:
     if fit.identifiability is None:
         return {}
@@ -249,7 +243,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                          f"library cases: {sorted({c for _, c in emulators})}")
     fits: dict[str, FitResult] = {}
     preds: dict[str, Predictor] = {}
-    for name in _model_names(settings):
+    for name in model_names(settings.candidates, settings.pairs):
         pred = Predictor(model_for(name), emulators, settings.discretisation_amplitude,
                          frozenset(t.case.key for t in cal))
         preds[name] = pred

@@ -28,6 +28,7 @@ information at the optimum.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -60,6 +61,15 @@ class Model:
 def model_for(name: str) -> Model:
     """``none``, ``<effect>`` or ``<a>+<b>``."""
     return Model(name, () if name == BASELINE else tuple(name.split("+")))
+
+
+def model_names(candidates: Sequence[str], pairs: bool) -> list[str]:
+    """The models a diagnosis ranks: the baseline, each candidate, and with ``pairs`` each
+    pair of candidates (``a+b``)."""
+    names = [BASELINE, *candidates]
+    if pairs:
+        names += [f"{a}+{b}" for a, b in itertools.combinations(candidates, 2)]
+    return names
 
 
 @dataclass

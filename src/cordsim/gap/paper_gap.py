@@ -26,6 +26,8 @@ from scipy.stats import qmc
 
 from cordsim.analysis import split_phases, until_return
 from cordsim.gap.emulator import Emulator
+from cordsim.gap.fit import Predictor, discretisation_key, model_for
+from cordsim.gap.library import CHANNELS
 from cordsim.gap.space import BASELINE
 from cordsim.paper import reported_value
 
@@ -48,34 +50,39 @@ def unloading(x: np.ndarray, d: np.ndarray, sample_rate: float = 4500.0) -> floa
         return float("nan")
 
 
-def assess(emulators: Mapping[tuple[str, str], Emulator], candidates: Sequence[str],
+def assess(emulators: Mapping[tuple[str, str], Emulator], models: Sequence[str],
            nominal: Mapping[str, float], goal: Mapping[str, float], n_search: int = 256,
            seed: int = 0, ratio_tolerance: float = 0.2, split_compression: float = 0.6,
            force_tolerance: float = 0.1, max_compression: float = 1.0) -> list[dict[str, Any]]:
-    """One row per candidate: consistent?, the values closest to the targets and what they give."""
+    """One row per model (a candidate, or a pair ``a+b`` predicted by superposition as the
+    diagnosis does, :class:`cordsim.gap.fit.Predictor`, on the library mesh): consistent?, the
+    values closest to the targets and what they give."""
     impact = sorted(c for (e, c) in emulators if e == BASELINE and c.startswith("impact_"))
     indent = sorted(c for (e, c) in emulators if e == BASELINE and c.startswith("indentation_"))
     base = {c: emulators[(BASELINE, c)].predict(nominal) for c in impact + indent}
     base_unl = {c: unloading(emulators[(BASELINE, c)].x, base[c]) for c in impact}
+    library_mesh = {discretisation_key(ch): 0.0 for ch in CHANNELS}
     rows = []
-    for name in candidates:
-        dims = [d for d in emulators[(name, impact[0])].dims if "." in d.key]
+    for name in models:
+        model = model_for(name)
+        pred = Predictor(model, emulators, (0.0, 0.0))
+        dims = [d for e in model.effects for d in emulators[(e, impact[0])].dims if "." in d.key]
         u = qmc.LatinHypercube(d=len(dims), seed=seed).random(n_search)
         best = None
         for row in u:
-            vals = {**nominal, **{d.key: d.from_unit(float(x)) for d, x in zip(dims, row)}}
+            vals = {**nominal, **library_mesh,
+                    **{d.key: d.from_unit(float(x)) for d, x in zip(dims, row)}}
             ratio, defo = [], []
             for c in impact:
-                em = emulators[(name, c)]
-                y = em.predict(vals)
-                ratio.append(unloading(em.x, y) / base_unl[c])
+                x, y = pred.curve(c, vals)
+                ratio.append(unloading(x, y) / base_unl[c])
                 defo.append(abs(y.max() / base[c].max() - 1.0))
             above, below = [], []
             for c in indent:
-                em = emulators[(name, c)]
-                f = em.predict(vals) / np.maximum(base[c], 1e-12)
-                hi = (em.x >= split_compression) & (em.x <= max_compression)
-                lo = (em.x > 0.1) & (em.x < split_compression)
+                x, y = pred.curve(c, vals)
+                f = y / np.maximum(base[c], 1e-12)
+                hi = (x >= split_compression) & (x <= max_compression)
+                lo = (x > 0.1) & (x < split_compression)
                 above.append(float(np.mean(f[hi])))
                 below.append(float(np.max(np.abs(f[lo] - 1.0))))
             r = float(np.nanmean(ratio))
@@ -85,7 +92,7 @@ def assess(emulators: Mapping[tuple[str, str], Emulator], candidates: Sequence[s
                   and all(b <= force_tolerance for b in below))
             key = (not ok, miss)
             if best is None or key < best[0]:
-                best = (key, {"candidate": name, "consistent": ok, "unloading_ratio": r,
+                best = (key, {"model": name, "consistent": ok, "unloading_ratio": r,
                               "unloading_ratio_target": goal["unloading_ratio"],
                               "max_deformation_change_max": max(defo),
                               "indentation_force_ratio_above_split":

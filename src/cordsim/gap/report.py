@@ -98,32 +98,42 @@ def markdown(report: Mapping[str, Any]) -> str:
 
 def _paper_terms(report: Mapping[str, Any]) -> list[str]:
     """Per impact case, the numbers the paper compares (its unloading duration, the maximum
-    deformation, CORA) for the experiment, the fitted baseline and the best candidate (means
-    over the case's trials)."""
+    deformation, CORA) for the experiment, the fitted baseline and the best candidate: means over
+    the case's trials +- the half-width of their 95% interval (specimen scatter; none with one
+    trial)."""
     before, after = report["where"]["cases"], report["after"]["cases"]
     impact = [c for c in before if c.startswith("impact_")]
     if not impact:
         return []
     model = report["shrinkage"]["model"]
-    lines = ["", f"## In the paper's terms (baseline -> {model}, means over each case's "
-             "trials)", "",
-             "| case | unloading, experiment (ms) | baseline (ms, % of exp.) | "
+    lines = ["", f"## In the paper's terms (baseline -> {model}; means over each case's "
+             "trials +- the 95% interval of the mean, Student t over the trials)", "",
+             "| case | trials | unloading, experiment (ms) | baseline (ms, % of exp.) | "
              f"{model} (ms, % of exp.) | max. deformation, experiment (mm) | baseline (mm) | "
-             f"{model} (mm) | CORA baseline -> {model} |", "|---|---|---|---|---|---|---|---|"]
+             f"{model} (mm) | CORA baseline -> {model} |",
+             "|---|---|---|---|---|---|---|---|---|"]
+
+    def pm(m: Mapping[str, Any], key: str, scale: float = 1.0, digits: int = 2) -> str:
+        mean, half = m[key], m.get("ci95", {}).get(key)
+        if mean is None:
+            return "-"
+        return f"{scale * mean:.{digits}f}" + ("" if half is None else
+                                              f" +- {scale * half:.{digits}f}")
 
     def pct(m: Mapping[str, Any], exp: float | None) -> str:
         t = m["unloading_duration_model_s"]
         if t is None or not exp:
             return "-"
-        return f"{1e3 * t:.2f} ({100 * t / exp:.0f}%)"
+        return f"{pm(m, 'unloading_duration_model_s', 1e3)} ({100 * t / exp:.0f}%)"
 
     for case in impact:
         b, a = before[case], after[case]
         exp = b["unloading_duration_experiment_s"]
-        lines.append(f"| {case} | {_f(None if exp is None else 1e3 * exp)} | {pct(b, exp)} | "
-                     f"{pct(a, exp)} | {1e3 * b['peak_experiment']:.3f} | "
-                     f"{1e3 * b['peak_model']:.3f} | {1e3 * a['peak_model']:.3f} | "
-                     f"{_f(b['cora'])} -> {_f(a['cora'])} |")
+        lines.append(f"| {case} | {b['n_trials']} | "
+                     f"{pm(b, 'unloading_duration_experiment_s', 1e3)} | {pct(b, exp)} | "
+                     f"{pct(a, exp)} | {pm(b, 'peak_experiment', 1e3, 3)} | "
+                     f"{pm(b, 'peak_model', 1e3, 3)} | {pm(a, 'peak_model', 1e3, 3)} | "
+                     f"{pm(b, 'cora')} -> {pm(a, 'cora')} |")
     return lines
 
 

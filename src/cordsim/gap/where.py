@@ -8,7 +8,7 @@ gap dilutes a gap in the other. A phase's share is its part of that total, so th
 phases of all channels sum to 1. For each case the report adds the ratings
 the field uses (CORA with size and shape weighted equally, ISO/TS 18571, both averaged over the
 trials), the phase durations of experiment and model (impact: the paper's method) and the peak
-values.
+values, each with the 95% interval of its mean over the trials (:func:`mean_interval`).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from scipy.stats import t as student_t
 
 from cordsim.analysis import cora, iso18571, split_phases, until_return
 from cordsim.gap.fit import FitResult, Predictor, shift_curve
@@ -61,7 +62,8 @@ def _ratings(trial: Trial, model: np.ndarray) -> dict[str, float]:
 
 def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> dict[str, Any]:
     """Per case: mean CORA and ISO 18571 ratings, peak values and (impact) phase durations of
-    experiment and model, each the mean over the case's trials."""
+    experiment and model, each the mean over the case's trials, and under ``ci95`` the
+    half-width of each mean's 95% interval (:func:`mean_interval`)."""
     out = {}
     for case, group in sorted(by_case(trials).items()):
         rows = []
@@ -78,7 +80,18 @@ def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> di
         out[case] = {k: float(np.nanmean([r[k] for r in rows])) if any(
             np.isfinite(r[k]) for r in rows) else None for k in rows[0]}
         out[case]["n_trials"] = len(group)
+        out[case]["ci95"] = {k: mean_interval([r[k] for r in rows]) for k in rows[0]}
     return out
+
+
+def mean_interval(values: Sequence[float]) -> float | None:
+    """Half-width of the 95% interval of the mean of ``values`` over the trials (Student t,
+    n - 1 degrees of freedom, the finite values only): the specimen-to-specimen scatter the mean
+    carries; ``None`` with fewer than two."""
+    v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
+    if v.size < 2:
+        return None
+    return float(student_t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size))
 
 
 def sample_weights(trials: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[str, float]:
