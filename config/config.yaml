@@ -232,6 +232,8 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
       impact_mesh: impact_h1_t0.13_quarter  # discretisation mode every fit may add, one per
       indentation_mesh: indentation_h0.7_t0.13_quarter  # channel (not the virtual meshes)
     seed: 20261212
+    artifact: full           # rule gap_library_artifact copies this library, stamped, to
+                             # data/gap_library/<artifact>/ for shipping (docs/gap.md)
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
     anisotropic: false       # per-dimension scales chosen by leave-one-out (measured, not
                              # the default: docs/notes/2026-12-gap-runs.md, "A sixth run")

@@ -43,6 +43,7 @@ gap:
     indentation_rates_per_s: []
   library:
     impact_mesh: impact_h1.8_t0.13_quarter   # 1,248 elements
+    artifact: medium         # the library that ships: data/gap_library/medium/
     n_runs: 8                # >= d + 2 for a 3-parameter effect + velocity
     n_runs_by_effect:        # pia_failure's threshold response: 8 runs emulated it to 6% of the
       pia_failure: 24        #   peak; 32 runs more (docs/notes/2026-12-gap-runs.md, "A fourth run")

@@ -55,6 +55,7 @@ gap:                         # coarse and few: every gap rule runs; nothing here
     indentation_rates_per_s: []
   library:
     impact_mesh: impact_h1.5_t0.13_quarter
+    artifact: smoke
     n_runs: 6                # = d + 2 for a 3-parameter effect + velocity: the smallest
     n_baseline: 3            #   library with a thin-plate-spline emulator
     n_validation: 1

@@ -199,7 +199,7 @@ def test_load_library_skips_a_killed_write_and_names_a_truncated_run(tmp_path):
 
     write_netcdf(xr.Dataset({"u": ("t", [0.0, 1.0], {"units": "m"})}), tmp_path / "a.nc")
     (tmp_path / ".b.nc.x7q2.nc").write_bytes(b"\x89HDF\r\n")
-    assert list(load_library(tmp_path)) == ["a"]
+    assert list(load_library(tmp_path, {})) == ["a"]
     (tmp_path / "b.nc").write_bytes((tmp_path / "a.nc").read_bytes()[:100])
     with pytest.raises(OSError, match=rf"{tmp_path / 'b.nc'}: not a readable netCDF file"):
-        load_library(tmp_path)
+        load_library(tmp_path, {})

@@ -209,7 +209,7 @@ def _cmd_diagnose(args: argparse.Namespace) -> int:
     if not Path(args.experiment_dir).is_dir():
         raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
     cfg = pipeline.load_config(args.config)
-    library = pipeline.load_library(args.library or pipeline.REPO / "results/gap/library")
+    library = pipeline.load_library(args.library or pipeline.REPO / "results/gap/library", cfg)
     rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
                                 pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
                                 pipeline.emulator_options(cfg["gap"]["library"]))

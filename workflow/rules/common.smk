@@ -1,6 +1,7 @@
 # Shared by every stage: configuration validation, the simulation source hash, target lists.
 
 from cordsim import JIT_SOURCES, source_hash
+from cordsim.gap.jobs import SIMULATION_SOURCES as GAP_SIMULATION_SOURCES
 from cordsim.config import ConfigError, locate, type_command_line_values, validate_config
 from cordsim.config_rules import check_consistency
 from cordsim.plots import sources as plot_sources
@@ -43,8 +44,7 @@ INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
 # the gap library's and the virtual experiments' sources, not the diagnosis modules (fit, stats,
 # where, report ...): like every analysis rule the diagnoses follow their scripts, so an edit of
 # those modules is rerun with --forcerun gap_diagnose_blind, and no simulation reruns for it
-GAP_HASH = source_hash(*_SOLVER, "scenarios", "analysis", "gap/effects.py", "gap/space.py",
-                       "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
+GAP_HASH = source_hash(*GAP_SIMULATION_SOURCES)
 JIT_HASH = source_hash(*JIT_SOURCES)
 # a figure rule's param: the hash of the plotting module that draws it and the plotting modules
 # it imports (cordsim.plots.sources), so an edit there redraws exactly its figures (and no

@@ -10,15 +10,20 @@ import re
 
 from cordsim.experimental import find_files
 from cordsim.gap.confirm import ROLES as GAP_CONFIRM_ROLES
+from cordsim.gap.fit import model_names
+from cordsim.gap.jobs import impact_section, job_params
 from cordsim.gap.library import plan as gap_plan
 from cordsim.gap.library import Case, cases, run_settings
 from cordsim.gap.pipeline import emulator_options
+from cordsim.gap.shipped import sample as shipped_sample
 from cordsim.gap.space import BASELINE, REFINED
 
 GAP = config["gap"]
 GAP_PLAN = gap_plan(GAP, [BASELINE, *GAP["candidates"]])
 GAP_LIBRARY_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)]
 GAP_BLIND = {c["name"]: c for c in GAP["blind"]["cases"]}
+# each library run's job parameters (cordsim.gap.jobs.job_params: also its stamp when shipped)
+GAP_JOBS = {run: job_params(config, entry) for run, entry in GAP_PLAN.items()}
 GAP_MATERIALS = {"cord": config["materials"]["cord"], "pia": config["materials"]["pia"]}
 GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
 # digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
@@ -28,8 +33,7 @@ GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.
 # channel read (cordsim.gap.library.RUN_SETTINGS), only for the channels of its cases (None or
 # absent otherwise), so that a value of the other channel never reruns it.
 GAP_CHANNELS = sorted({case.channel for case in cases(GAP["cases"])})
-# the impact section as the gap runs read it: without the field output step (they take no frames)
-GAP_IMPACT = {k: v for k, v in config["impact"].items() if k != "field_output_interval_us"}
+GAP_IMPACT = impact_section(config)
 
 # a blind case's name, in every rule that has one (the Snakemake catalog's global constraint)
 wildcard_constraints:
@@ -58,15 +62,12 @@ rule gap_library_run:
         "results/gap/library/{run}.nc",
     params:
         run=lambda w: w.run,
-        case=lambda w: GAP_PLAN[w.run]["case"],
-        point=lambda w: GAP_PLAN[w.run]["point"],
-        impact=lambda w: (GAP_IMPACT if GAP_PLAN[w.run]["case"].startswith("impact_")
-                          else None),
-        indentation=lambda w: (config["indentation"]
-                               if GAP_PLAN[w.run]["case"].startswith("indentation_") else None),
-        library=lambda w: run_settings(GAP["library"],
-                                       [Case.from_key(GAP_PLAN[w.run]["case"]).channel]),
-        materials=GAP_MATERIALS,
+        case=lambda w: GAP_JOBS[w.run]["case"],
+        point=lambda w: GAP_JOBS[w.run]["point"],
+        impact=lambda w: GAP_JOBS[w.run]["impact"],
+        indentation=lambda w: GAP_JOBS[w.run]["indentation"],
+        library=lambda w: GAP_JOBS[w.run]["library"],
+        materials=lambda w: GAP_JOBS[w.run]["materials"],
         source_hash=GAP_HASH,
     wildcard_constraints:
         run="[A-Za-z0-9_.]+__(impact|indentation)_[A-Za-z0-9_.]+__[dv]_[0-9]+",
@@ -82,6 +83,45 @@ rule gap_library_run:
         "../envs/cordsim.yaml"
     script:
         "../scripts/gap_library_run.py"
+
+
+# The library copied, stamped, to data/gap_library/<gap.library.artifact>/ (cordsim.gap.shipped):
+# the copy that ships, so that `cordsim diagnose` needs no library build; a named target
+# (`snakemake ... -- gap_library_artifact`), never an input of another rule
+rule gap_library_artifact:
+    input:
+        GAP_LIBRARY_NC,
+    output:
+        directory(f"data/gap_library/{GAP['library']['artifact']}"),
+    params:
+        configuration=lambda w: CONFIG_FILES,
+    log:
+        "results/logs/gap/library_artifact.log",
+    threads: 1
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_library_artifact.py"
+
+
+# After a change of code that should alter no run: the shipped library's sample (the first
+# training run of each effect and case) rerun by this checkout and compared bit for bit; the
+# manifest is restamped when all are the same, else the library must be rebuilt
+# (cordsim.gap.shipped.reverify); a named target like the one above
+rule gap_library_reverify:
+    input:
+        [f"results/gap/library/{run}.nc" for run in shipped_sample(GAP_PLAN)],
+    output:
+        "results/gap/library_reverified.json",
+    params:
+        library=f"data/gap_library/{GAP['library']['artifact']}",
+    log:
+        "results/logs/gap/library_reverify.log",
+    threads: 1
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_library_reverify.py"
 
 
 rule gap_emulator_check:
@@ -327,7 +367,8 @@ rule gap_paper:
     output:
         "results/tables/gap_paper.csv",
     params:
-        candidates=GAP["candidates"],
+        # every candidate and, as the diagnosis ranks them, every pair
+        models=model_names(GAP["candidates"], GAP["diagnosis"]["pairs"])[1:],
         nuisance=GAP["nuisance"],
         emulator=emulator_options(GAP["library"]),
         split_compression=GAP["diagnosis"]["split_compression"],

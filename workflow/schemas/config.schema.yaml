@@ -390,8 +390,9 @@ properties:
         additionalProperties: false
         required: [impact_mesh, indentation_mesh, n_runs, n_baseline, n_validation, seed,
                    smoothing, anisotropic, grid_step_ms, impact_window_ms, compression_step,
-                   final_compression, indentation_rates]
+                   final_compression, indentation_rates, artifact]
         properties:
+          artifact: {type: string, pattern: "^[a-z0-9_]+$"}
           impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           n_runs: {type: integer, minimum: 0, maximum: 10000}

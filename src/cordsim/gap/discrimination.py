@@ -165,7 +165,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     a = ap.parse_args(argv)
     cfg = pipeline.load_config(a.config)
     d = cfg["gap"]["discrimination"]
-    table, rec = from_library(pipeline.load_library(a.library), pipeline.nuisance(cfg),
+    table, rec = from_library(pipeline.load_library(a.library, cfg), pipeline.nuisance(cfg),
                               pipeline.emulator_options(cfg["gap"]["library"]),
                               pipeline.diagnosis_settings(cfg), d["noise_rel"], d["n_draws"],
                               d["seed"], d["required"])

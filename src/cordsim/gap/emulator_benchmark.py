@@ -141,7 +141,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--out", required=True, help="CSV of the per-case rows")
     a = ap.parse_args(argv)
     cfg = pipeline.load_config(a.config)
-    lib = pipeline.load_library(a.library)
+    lib = pipeline.load_library(a.library, cfg)
     opts = pipeline.emulator_options(cfg["gap"]["library"])
     bounds = pipeline.nuisance(cfg)
     ems, checks = emulators_from_library(lib, bounds, **opts)

@@ -5,7 +5,8 @@ The command line reads the configuration (``config/config.yaml`` with any overla
 workflow's Snakefile uses, so the two cannot disagree on what a setting means.
 
 * :func:`diagnose_dir`: trials of an experiment directory -> report files;
-* :func:`load_library`: the library runs of a folder (``results/gap/library``);
+* :func:`load_library`: the library runs of a folder (``results/gap/library``, or a shipped copy
+  with its manifest, checked against the configuration);
 * :func:`virtual_experiment`: a virtual data set with a hidden effect, on the virtual meshes;
 * :func:`mesh_by_name`: a mesh of ``meshes.builds`` from ``results/meshes`` (or built, if the
   workflow has not built it yet).
@@ -22,7 +23,7 @@ import xarray as xr
 import yaml
 
 from cordsim.gap import report as gap_report
-from cordsim.gap import space
+from cordsim.gap import shipped, space
 from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
 from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
@@ -88,8 +89,12 @@ def read_library(paths: Sequence[str | Path]) -> dict[str, xr.Dataset]:
     return {Path(p).stem: read_netcdf(p) for p in paths}
 
 
-def load_library(library_dir: str | Path) -> dict[str, xr.Dataset]:
-    """Every library run in ``library_dir`` by run name."""
+def load_library(library_dir: str | Path, cfg: Mapping[str, Any]) -> dict[str, xr.Dataset]:
+    """Every library run in ``library_dir`` by run name: a shipped library (one with a
+    manifest, :mod:`cordsim.gap.shipped`) only when it is current for ``cfg``, a folder of runs
+    the workflow built (``results/gap/library``) as it is."""
+    if (Path(library_dir) / shipped.MANIFEST).is_file():
+        return read_library(shipped.run_files(library_dir, cfg))
     files = listed(library_dir, "*.nc")
     if not files:
         raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); build "
