@@ -69,6 +69,16 @@ def test_example_experiment_folder_is_valid_and_labelled_virtual():
     assert "VIRTUAL" in (EXAMPLES / "diagnose" / "README.md").read_text()
 
 
+def test_example_is_diagnosed_through_the_shipped_library(tmp_path, capsys):
+    """The README's command on a fresh clone: no library to build, no configuration to name;
+    the report names its answer and the mid-size library's cases."""
+    out = tmp_path / "report"
+    assert main(["diagnose", str(EXAMPLES / "diagnose" / "experiment"), "--out", str(out)]) == 0
+    assert capsys.readouterr().out.startswith("cause: ")
+    report = json.loads((out / "gap_report.json").read_text())
+    assert report["answer"] and set(report["where"]["cases"]) == {"impact_I", "impact_II"}
+
+
 @pytest.mark.parametrize("command", [[], *([name] for name in COMMANDS)])
 def test_every_help_says_what_with_an_example(capsys, command):
     with pytest.raises(SystemExit) as exit_:
@@ -127,8 +137,8 @@ def test_missing_library_says_how_to_build_one(tmp_path, capsys):
     (tmp_path / "lib").mkdir()
     err = error_line(capsys, ["diagnose", str(tmp_path), "--out", str(tmp_path / "o"),
                               "--library", str(tmp_path / "lib"), "--config", str(cfg)])
-    assert "holds no runs" in err and "config/smoke.yaml -- gap_emulator_check" in err
-    assert "config/gap_medium.yaml" in err
+    assert "holds no runs" in err and "data/gap_library/medium" in err
+    assert "--configfile config/gap_medium.yaml -- gap_emulator_check" in err
 
 
 @pytest.mark.parametrize("changes, status", [

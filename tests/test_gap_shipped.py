@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 from cordsim.gap import shipped
-from cordsim.gap.pipeline import load_config, load_library
+from cordsim.gap.pipeline import SHIPPED_LIBRARY, load_config, load_library, shipped_configuration
 from cordsim.io import write_netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -125,3 +125,13 @@ def test_reverify_restamps_only_on_identical_trajectories(cfg, tmp_path):
     assert manifest["verified"][-1]["runs"] == picked
     assert manifest["verified"][-1]["commit"] == "def5678"
     assert manifest["written"]["commit"] == "abc1234"
+
+
+def test_the_shipped_library_is_current_for_this_checkout():
+    """The copy in the repository is what `cordsim diagnose` uses by default: a change to the
+    simulation code, the mesh code or a library-run value without rebuilding it
+    (`snakemake -j2 --configfile config/gap_medium.yaml -- gap_library_artifact`) fails here."""
+    config = shipped_configuration(SHIPPED_LIBRARY)
+    assert [p.relative_to(ROOT).as_posix() for p in config] == ["config/config.yaml",
+                                                                "config/gap_medium.yaml"]
+    assert shipped.problems(SHIPPED_LIBRARY, load_config(config)) == []

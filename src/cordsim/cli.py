@@ -200,7 +200,9 @@ def _add_diagnose(p: argparse.ArgumentParser) -> None:
                         "(schema: data/experimental/README.md)")
     p.add_argument("--out", required=True, help="folder for gap_report.json, .md and figures")
     p.add_argument("--library", default=None,
-                   help="folder of library runs (default results/gap/library)")
+                   help="folder of library runs (default: the shipped mid-size library, "
+                        "data/gap_library/medium, with the configuration it was made with; "
+                        "or one the workflow built: results/gap/library)")
     _add_config(p)
 
 
@@ -208,8 +210,11 @@ def _cmd_diagnose(args: argparse.Namespace) -> int:
     from cordsim.gap import pipeline
     if not Path(args.experiment_dir).is_dir():
         raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
-    cfg = pipeline.load_config(args.config)
-    library = pipeline.load_library(args.library or pipeline.REPO / "results/gap/library", cfg)
+    library_dir = args.library or pipeline.SHIPPED_LIBRARY
+    config = args.config or (pipeline.shipped_configuration(library_dir) if args.library is None
+                             else [])
+    cfg = pipeline.load_config(config)
+    library = pipeline.load_library(library_dir, cfg)
     rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
                                 pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
                                 pipeline.emulator_options(cfg["gap"]["library"]))
@@ -364,12 +369,11 @@ COMMANDS: dict[str, Command] = {
         "Compare the model with the curves of an experiment folder and say where the gap lies,\n"
         "which unmodelled effect explains it (or none, or unexplained) and how far it shrinks\n"
         "once the effect is added (docs/gap.md); writes gap_report.json, .md and figures to\n"
-        "--out. Needs a library of model runs (results/gap/library, built by the workflow;\n"
-        "examples/README.md says how to build a small one) and the configuration it was built\n"
-        "with.",
-        "snakemake -j2 --configfile config/smoke.yaml -- gap_emulator_check   # demo library\n"
-        "cordsim diagnose examples/diagnose/experiment --out results/gap/example \\\n"
-        "    --config config/config.yaml config/smoke.yaml",
+        "--out. It compares through a library of model runs: by default the mid-size library\n"
+        "that ships in data/gap_library/medium (with the configuration it was made with; it is\n"
+        "refused, saying how to rebuild it, when this checkout would not make it again), or\n"
+        "one the workflow built (--library results/gap/library, with --config as built).",
+        "cordsim diagnose examples/diagnose/experiment --out results/gap/example",
         _add_diagnose, _cmd_diagnose),
     "export-k": Command(
         "write an LS-DYNA keyword deck of an impact validation run",

@@ -5,8 +5,8 @@ The command line reads the configuration (``config/config.yaml`` with any overla
 workflow's Snakefile uses, so the two cannot disagree on what a setting means.
 
 * :func:`diagnose_dir`: trials of an experiment directory -> report files;
-* :func:`load_library`: the library runs of a folder (``results/gap/library``, or a shipped copy
-  with its manifest, checked against the configuration);
+* :func:`load_library`: the library runs of a folder (the shipped one, :data:`SHIPPED_LIBRARY`,
+  checked against the configuration; or one the workflow built, ``results/gap/library``);
 * :func:`virtual_experiment`: a virtual data set with a hidden effect, on the virtual meshes;
 * :func:`mesh_by_name`: a mesh of ``meshes.builds`` from ``results/meshes`` (or built, if the
   workflow has not built it yet).
@@ -33,6 +33,8 @@ from cordsim.mesh import Mesh, build, load
 from cordsim.mesh.spec import catalogue, spec_from_config
 
 REPO = Path(__file__).resolve().parents[3]
+#: the library ``cordsim diagnose`` uses unless given another: the mid-size one, shipped
+SHIPPED_LIBRARY = REPO / "data" / "gap_library" / "medium"
 
 
 def merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
@@ -97,12 +99,16 @@ def load_library(library_dir: str | Path, cfg: Mapping[str, Any]) -> dict[str, x
         return read_library(shipped.run_files(library_dir, cfg))
     files = listed(library_dir, "*.nc")
     if not files:
-        raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); build "
-                         "one: to try the command, the coarse demo library `snakemake -j2 "
-                         "--configfile config/smoke.yaml -- gap_emulator_check` (then diagnose "
-                         "with --config config/config.yaml config/smoke.yaml); for real use, "
-                         "`--configfile config/gap_medium.yaml` (hours; examples/README.md)")
+        raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); leave "
+                         f"--library out to use the shipped one ({SHIPPED_LIBRARY.relative_to(REPO)})"
+                         ", or build one: `snakemake -j2 --configfile config/gap_medium.yaml -- "
+                         "gap_emulator_check` (hours; examples/README.md)")
     return read_library(files)
+
+
+def shipped_configuration(library_dir: str | Path) -> list[Path]:
+    """The configuration files a shipped library was made with (config/config.yaml first)."""
+    return [REPO / f for f in shipped.read_manifest(library_dir)["configuration"]]
 
 
 def diagnosis_settings(cfg: Mapping[str, Any]) -> DiagnosisSettings:
