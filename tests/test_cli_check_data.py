@@ -10,12 +10,14 @@ import pandas as pd
 from cordsim.cli import main
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "diagnose" / "experiment"
+#: the example's trials, three specimens per pellet, in the order the check lists them (names)
+TRIALS = [f"{pellet}_{k:02d}.csv" for pellet in ("II", "I") for k in (1, 2, 3)]
 
 
 def test_example_folder_passes(capsys):
     assert main(["check-data", str(EXAMPLE)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines == [f"{EXAMPLE}/impact/{name}: ok" for name in ("II_01.csv", "I_01.csv")]
+    assert lines == [f"{EXAMPLE}/impact/{name}: ok" for name in TRIALS]
 
 
 def test_bad_copies_are_each_named_and_exit_2(tmp_path, capsys):
@@ -30,9 +32,10 @@ def test_bad_copies_are_each_named_and_exit_2(tmp_path, capsys):
     out = capsys.readouterr().out.splitlines()
     assert out[0] == f"{folder}/impact/III_01.csv: empty file; a header row and at least 2 data " \
                      "rows are required"
-    assert out[1] == f"{folder}/impact/II_01.csv: ok"
-    assert out[2].startswith(f"{folder}/impact/I_01.csv: column 'displacement_mm' peaks at ")
-    assert out[2].endswith("given in metres?") and len(out) == 3
+    assert out[1:4] == [f"{folder}/impact/{name}: ok" for name in TRIALS[:3]]
+    assert out[4].startswith(f"{folder}/impact/I_01.csv: column 'displacement_mm' peaks at ")
+    assert out[4].endswith("given in metres?")
+    assert out[5:] == [f"{folder}/impact/{name}: ok" for name in TRIALS[4:]]
 
 
 def test_folder_without_curves_is_one_error_line(tmp_path, capsys):
