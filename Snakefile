@@ -4,7 +4,7 @@
 from snakemake.utils import min_version
 
 from cordsim.config import check_yaml_syntax
-from cordsim.run_estimate import load_costs, summary
+from cordsim.run_estimate import MEASURED_CONFIGS, load_costs, summary
 
 min_version("9.0")
 
@@ -31,9 +31,10 @@ include: "workflow/rules/report.smk"
 
 # what this run will do and about how long it will take, before its first job
 onstart:
-    print(summary(((job.rule.name, str(job.wildcards_dict.get("run", "")))
+    print(summary(((job.rule.name, " ".join(map(str, job.wildcards_dict.values())))
                    for job in workflow.dag.needrun_jobs()),
-                  load_costs("workflow/job_costs.csv"), workflow.cores), flush=True)
+                  load_costs("workflow/job_costs.csv"), workflow.cores,
+                  measured=set(CONFIG_FILES) <= MEASURED_CONFIGS), flush=True)
 
 
 rule all:

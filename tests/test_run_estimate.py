@@ -49,3 +49,13 @@ def test_the_table_names_rules_of_the_workflow():
     for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:
         rules |= set(re.findall(r"^(?:local)?rule (\w+):", path.read_text(), re.M))
     assert {c.rule for c in COSTS} <= rules
+
+
+def test_another_configuration_gets_the_jobs_without_a_time():
+    """The costs are the default configuration's: a smoke run (the same run names, far cheaper
+    runs) is told its jobs, not a time."""
+    jobs = [("impact_run", "I_overstress")] * 2 + [("fig7", "")]
+    text = summary(jobs, COSTS, 2, measured=False)
+    assert text.splitlines() == [
+        "This run: 3 jobs; no time estimate for this configuration (workflow/job_costs.csv "
+        "holds job times measured for the default one).", "  impact_run: 2 jobs", "  fig7: 1 job"]

@@ -1,11 +1,12 @@
 """What a workflow run will do and about how long it will take, printed as it starts.
 
-The Snakefile's ``onstart`` hands :func:`summary` the jobs the run needs (rule and ``run``
-wildcard); each is costed from ``workflow/job_costs.csv``: per rule, the first row whose
+The Snakefile's ``onstart`` hands :func:`summary` the jobs the run needs (rule and wildcard
+values, e.g. the ``run`` of an impact run); each is costed from ``workflow/job_costs.csv``: per rule, the first row whose
 ``run_pattern`` (a regular expression, empty for any) matches the job's run, with its measured
-wall seconds and threads on a 2-core VM where two jobs run side by side. Jobs of a rule with no
-row cost :data:`SMALL_JOB_S` (tables, figures: seconds each). The estimate is the jobs' thread
-seconds over the cores: a floor that holds when the cores never idle.
+wall seconds and threads on a 2-core VM where two jobs run side by side, for the default
+configuration (:data:`MEASURED_CONFIGS`; another configuration gets the job counts only). Jobs
+of a rule with no row cost :data:`SMALL_JOB_S` (tables, figures: seconds each). The estimate is
+the jobs' thread seconds over the cores: a floor that holds when the cores never idle.
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from pathlib import Path
 
 #: seconds of a job whose rule has no measured cost (a table, a figure, a copy)
 SMALL_JOB_S = 5.0
+#: the configurations whose job times workflow/job_costs.csv holds: the default run (config.yaml
+#: alone, or with paper.yaml, which names the same run)
+MEASURED_CONFIGS = frozenset({"config/config.yaml", "config/paper.yaml"})
 
 
 @dataclass(frozen=True)
@@ -57,8 +61,12 @@ def _duration(seconds: float) -> str:
                        else f"{minutes} min")
 
 
-def summary(jobs: Iterable[tuple[str, str]], costs: Sequence[JobCost], cores: int) -> str:
-    """The lines printed at the start: jobs per rule, costliest first, and the estimate."""
+def summary(jobs: Iterable[tuple[str, str]], costs: Sequence[JobCost], cores: int,
+            measured: bool = True) -> str:
+    """The lines printed at the start: jobs per rule, costliest first, and the estimate.
+    ``measured``: whether the run's configuration is the one the costs were measured for
+    (:data:`MEASURED_CONFIGS`); if not, the jobs are listed without times (an overlay such as the
+    smoke one makes the same runs far cheaper, another far dearer)."""
     jobs = list(jobs)
     count: Counter[str] = Counter()
     thread_s: Counter[str] = Counter()
@@ -66,6 +74,12 @@ def summary(jobs: Iterable[tuple[str, str]], costs: Sequence[JobCost], cores: in
         seconds, threads = job_cost(costs, rule, run)
         count[rule] += 1
         thread_s[rule] += seconds * threads
+    if not measured:
+        return "\n".join([f"This run: {_n(len(jobs), 'job')}; no time estimate for this "
+                          "configuration (workflow/job_costs.csv holds job times measured for "
+                          "the default one)."] +
+                         [f"  {rule}: {_n(count[rule], 'job')}" for rule in
+                          sorted(count, key=lambda r: (-count[r], r))[:6]])
     total = sum(thread_s.values())
     lines = [f"This run: {_n(len(jobs), 'job')}, {_duration(total / max(cores, 1))} "
              f"with {_n(cores, 'core')} (an estimate from measured job times on a 2-core VM; "
