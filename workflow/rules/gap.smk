@@ -12,6 +12,7 @@ from cordsim.experimental import find_files
 from cordsim.gap.confirm import ROLES as GAP_CONFIRM_ROLES
 from cordsim.gap.fit import model_names
 from cordsim.gap.jobs import impact_section, job_params
+from cordsim.gap.jobs import materials as gap_materials
 from cordsim.gap.library import plan as gap_plan
 from cordsim.gap.library import Case, cases, run_settings
 from cordsim.gap.pipeline import emulator_options
@@ -24,7 +25,7 @@ GAP_LIBRARY_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)]
 GAP_BLIND = {c["name"]: c for c in GAP["blind"]["cases"]}
 # each library run's job parameters (cordsim.gap.jobs.job_params: also its stamp when shipped)
 GAP_JOBS = {run: job_params(config, entry) for run, entry in GAP_PLAN.items()}
-GAP_MATERIALS = {"cord": config["materials"]["cord"], "pia": config["materials"]["pia"]}
+GAP_MATERIALS = gap_materials(config)
 GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
 # digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
 GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files("indentation")]

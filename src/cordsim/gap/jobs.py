@@ -25,6 +25,11 @@ def impact_section(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in cfg["impact"].items() if k != "field_output_interval_us"}
 
 
+def materials(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The cord and pia materials every gap-stage run is built from."""
+    return {"cord": cfg["materials"]["cord"], "pia": cfg["materials"]["pia"]}
+
+
 def job_params(cfg: Mapping[str, Any], run: Mapping[str, Any]) -> dict[str, Any]:
     """What library run ``run`` (an entry of :func:`cordsim.gap.library.plan`) is computed
     from, its mesh and code aside: its case and point, its channel's section (``impact`` or
@@ -35,4 +40,4 @@ def job_params(cfg: Mapping[str, Any], run: Mapping[str, Any]) -> dict[str, Any]
             "impact": impact_section(cfg) if channel == "impact" else None,
             "indentation": cfg["indentation"] if channel == "indentation" else None,
             "library": run_settings(cfg["gap"]["library"], [channel]),
-            "materials": {"cord": cfg["materials"]["cord"], "pia": cfg["materials"]["pia"]}}
+            "materials": materials(cfg)}

@@ -99,9 +99,10 @@ def load_library(library_dir: str | Path, cfg: Mapping[str, Any]) -> dict[str, x
         return read_library(shipped.run_files(library_dir, cfg))
     files = listed(library_dir, "*.nc")
     if not files:
+        shipped_dir = SHIPPED_LIBRARY.relative_to(REPO)
         raise ValueError(f"library directory {str(library_dir)!r} holds no runs (*.nc); leave "
-                         f"--library out to use the shipped one ({SHIPPED_LIBRARY.relative_to(REPO)})"
-                         ", or build one: `snakemake -j2 --configfile config/gap_medium.yaml -- "
+                         f"--library out to use the shipped one ({shipped_dir}), or build one: "
+                         "`snakemake -j2 --configfile config/gap_medium.yaml -- "
                          "gap_emulator_check` (hours; examples/README.md)")
     return read_library(files)
 

@@ -135,12 +135,12 @@ def read_manifest(library_dir: str | Path) -> dict[str, Any]:
     return json.loads(path.read_text())
 
 
-def problems(library_dir: str | Path, cfg: Mapping[str, Any]) -> list[str]:
-    """Why the shipped library in ``library_dir`` is not current for ``cfg`` (empty: it is)."""
+def problems(library_dir: str | Path, cfg: Mapping[str, Any], code: bool = True) -> list[str]:
+    """Why the shipped library in ``library_dir`` is not current for ``cfg`` (empty: it is);
+    ``code=False`` leaves the code hashes out (what a reverification can mend)."""
     manifest = read_manifest(library_dir)
     out = []
-    code = code_hashes()
-    for part, value in code.items():
+    for part, value in code_hashes().items() if code else ():
         if manifest["code"][part] != value:
             out.append(f"the {part} code changed (library: {manifest['code'][part]}, this "
                        f"checkout: {value})")
@@ -198,7 +198,7 @@ def reverify(library_dir: str | Path, rerun_files: Sequence[str | Path], cfg: Ma
     from cordsim.io import read_netcdf
     library_dir = Path(library_dir)
     manifest = read_manifest(library_dir)
-    found = [p for p in problems(library_dir, cfg) if "code changed" not in p]
+    found = problems(library_dir, cfg, code=False)
     if found:
         raise StaleLibrary(f"shipped library {library_dir}: " + "; ".join(found) + "; a "
                            "reverification cannot mend that: rebuild it, "
