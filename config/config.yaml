@@ -270,6 +270,11 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
     name_probability: 0.9    # the answer names a cause (or a pair) only when its presence
                              # probability exceeds this, else the smallest set of candidates
                              # above it (a|b), else unexplained (docs/gap.md, "Probabilities")
+    specimen_extrapolation: 0.25  # each trial is its own specimen with its own nuisances,
+                             # which may lie this share of their library range beyond it
+                             # (docs/gap.md, "Specimens")
+    velocity_sd_m_s: 0.05    # sd of an impact velocity a trial file gives (velocity_m_s): the
+                             # specimen's velocity is held within 2 sd of it
     max_rel_se: 0.25         # identifiable: standard error < 25% of the parameter's range
     n_starts: 4              # least-squares starts per model
     seed: 0
@@ -286,6 +291,13 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
     noise_force_N: 0.02
     timing_offset_sd_ms: 0.1
     sample_rate_Hz: 4500.0   # paper: Persson (2009) trajectories at 4,500 Hz
+    noise_correlation_ms: 0.0  # trajectory noise: white (0) or an AR(1) drift over this time
+    quantum_mm: 0.0          # trajectory samples rounded to this step (0: not digitised)
+    clip_specimens: true     # specimens' velocity and size clipped to gap.nuisance's bounds
+    oracle: false            # also simulate each specimen without the hidden effect: the
+                             # truth's signal-to-noise (the benchmark's strata; twice the runs)
+    velocity_measurement_sd_m_s: null  # a measured impact velocity in each trial file, the
+                             # true one plus this sd of error (null: none written)
   paper:                     # the paper's reported gap as evidence (results/tables/gap_paper.csv)
     n_search: 256            # emulator evaluations per candidate
     ratio_tolerance: 0.2     # unloading ratio within 20% of the reported 2.5

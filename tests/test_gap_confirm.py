@@ -27,28 +27,30 @@ def test_run_points_are_the_fitted_values_over_the_fixed_nuisances(damaged):
     _, rep = damaged
     assert rep["best_candidate"] == "cord_damage"
     fitted = rep["fitted"]["cord_damage"]["values"]
-    point = confirm.run_point(rep, "candidate", "impact_II", {**NUIS, "extra": (2.0, 2.0)})
-    assert point["extra"] == 2.0 and point["velocity_m_s"] == fitted["impact_II"]["velocity_m_s"]
-    assert point["cord_damage.softening"] == fitted["impact_II"]["cord_damage.softening"]
-    base = confirm.run_point(rep, "baseline", "impact_I", NUIS)
+    point = confirm.run_point(rep, "candidate", "impact_II#1", {**NUIS, "extra": (2.0, 2.0)})
+    assert point["extra"] == 2.0
+    assert point["velocity_m_s"] == fitted["impact_II#1"]["velocity_m_s"]
+    assert point["cord_damage.softening"] == fitted["impact_II#1"]["cord_damage.softening"]
+    base = confirm.run_point(rep, "baseline", "impact_I#2", NUIS)
     assert not [k for k in base if "." in k or k.startswith("discretisation")]
-    # the held-out pellet's nuisances are its own refit, the effect the calibration's
-    assert fitted["impact_II"]["cord_damage.softening"] == fitted["impact_I"][
+    # a held-out specimen's nuisances are its own refit, the effect the calibration's
+    assert fitted["impact_II#1"]["cord_damage.softening"] == fitted["impact_I#1"][
         "cord_damage.softening"]
     with pytest.raises(ValueError, match=r"role = 'best'; allowed: baseline, candidate"):
-        confirm.run_point(rep, "best", "impact_I", NUIS)
-    with pytest.raises(ValueError, match=r"no fitted values of 'none' for case 'impact_III'"):
-        confirm.run_point(rep, "baseline", "impact_III", NUIS)
+        confirm.run_point(rep, "best", "impact_I#1", NUIS)
+    with pytest.raises(ValueError, match=r"no fitted values of 'none' for trial 'impact_III#1'"):
+        confirm.run_point(rep, "baseline", "impact_III#1", NUIS)
 
 
 def test_runs_of_the_emulated_physics_give_the_emulated_gaps(damaged):
-    """Before: the baseline's gap (~26-28% of the peak) from the runs within 2% of the emulated
-    one; after: the candidate's below 5% of it, the size of the emulators' error (~0.5% of the
-    peak, test_gap_diagnose; measured 0.3-0.4% against 0.15% emulated); held-out shrinkage
-    > 90%."""
+    """One run per trial (each its own specimen). Before: the baseline's gap (~26-28% of the
+    peak) from the runs within 2% of the emulated one; after: the candidate's below 5% of it,
+    the size of the emulators' error (~0.5% of the peak, test_gap_diagnose); held-out
+    shrinkage > 90%."""
     trials, rep = damaged
-    curves = {(role, case): (GRID, forward(case, confirm.run_point(rep, role, case, NUIS)))
-              for role in confirm.ROLES for case in ("impact_I", "impact_II")}
+    curves = {(role, t.name): (GRID, forward(t.case.key, confirm.run_point(rep, role, t.name,
+                                                                           NUIS)))
+              for role in confirm.ROLES for t in trials}
     out = confirm.confirmation(trials, rep, curves, {}, 0.6)
     assert out["model"] == "cord_damage" and "virtual" in out["source"]
     for part in ("calibration", "held_out"):
@@ -63,7 +65,7 @@ def test_the_fitted_discretisation_amplitude_adds_the_mode():
         def predict(self, values):
             return np.full(3, values["cord_scale"])
 
-    runs = confirm._Runs({"impact_I": (np.arange(3.0), np.zeros(3))}, {"impact_I": Mode()})
-    x, y = runs.curve("impact_I", {discretisation_key("impact"): 0.5, "cord_scale": 2.0})
+    run = confirm._Run(np.arange(3.0), np.zeros(3), Mode())
+    x, y = run.curve("impact_I", {discretisation_key("impact"): 0.5, "cord_scale": 2.0})
     assert y.tolist() == [1.0, 1.0, 1.0]
-    assert runs.curve("impact_I", {"cord_scale": 2.0})[1].tolist() == [0.0, 0.0, 0.0]
+    assert run.curve("impact_I", {"cord_scale": 2.0})[1].tolist() == [0.0, 0.0, 0.0]

@@ -31,14 +31,15 @@ def test_protocols_add_every_combination_of_the_other_cases_fewest_first():
 
 
 def test_one_pellet_separates_damage_and_the_second_pellet_separates_a_rate_extension(ems):
-    """0.2% noise, six draws per truth (seed 1): hidden cord damage is detectable in most draws
+    """0.6% noise (of each trajectory's peak up to the return), six draws per truth (seed 1):
+    hidden cord damage is detectable in most draws
     and the rate extension loses to it by more than the BIC margin of 10 in every detectable
     one. A hidden
     rate extension is not always separable from damage on pellet I alone (measured: in 3 of
     its 4 detectable draws), and is on pellets I and II together, which the recommendation
     names."""
     table = disc.matrix(ems, ems, settings(), disc.protocols(["impact_I", "impact_II"],
-                        ["impact_I"]), noise_rel=0.002, n_draws=6, seed=1)
+                        ["impact_I"]), noise_rel=0.006, n_draws=6, seed=1)
     t = table.set_index(["protocol", "truth", "rival"])
     assert len(t) == 8 and (t["n_draws"] == 6).all()
     damage = t.xs("cord_damage", level="truth")

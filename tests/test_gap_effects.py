@@ -9,12 +9,14 @@ import numpy as np
 import pytest
 import yaml
 
-from cordsim.gap.effects import CANDIDATES, OUTSIDE, apply, effects_table_path
+from cordsim.gap.effects import CANDIDATES, OUTSIDE, SUPPORT, apply, effects_table_path
 from cordsim.materials import build
 
 CONFIG = effects_table_path().parents[2] / "config" / "config.yaml"
 MATERIALS = yaml.safe_load(CONFIG.read_text())["materials"]
 ALL = {**CANDIDATES, **OUTSIDE}
+#: the effects on a material (the support's: tests/test_solver_mounted_support.py)
+ON_MATERIALS = {n: e for n, e in ALL.items() if e.part != SUPPORT}
 
 
 def off_values(effect):
@@ -56,7 +58,7 @@ def test_catalogue_names_parts_and_sizes():
     assert set(CANDIDATES) == {"rate_extension", "cord_damage", "pia_failure", "fluid_flow"}
     assert len(OUTSIDE) >= 2 and not set(OUTSIDE) & set(CANDIDATES)
     for name, e in ALL.items():
-        assert e.name == name and e.part in ("cord", "pia") and e.description
+        assert e.name == name and e.part in ("cord", "pia", SUPPORT) and e.description
         assert 1 <= len(e.parameters) <= 3  # at most three parameters per effect (docs/gap.md)
         for p in e.parameters:
             assert p.low <= p.high and p.source and p.unit
@@ -71,7 +73,7 @@ def test_table_rows_are_the_catalogue():
     assert all(r["reason"] and r["scale"] in ("linear", "log") for r in rows)
 
 
-@pytest.mark.parametrize("name", list(ALL))
+@pytest.mark.parametrize("name", list(ON_MATERIALS))
 def test_off_values_give_the_baseline_response(name):
     """apply() with every parameter at its off value: the built material responds exactly like
     the baseline (stress, wave speed and energy along a loading-unloading history)."""
@@ -82,7 +84,7 @@ def test_off_values_give_the_baseline_response(name):
     np.testing.assert_array_equal(got, ref)
 
 
-@pytest.mark.parametrize("name", list(ALL))
+@pytest.mark.parametrize("name", list(ON_MATERIALS))
 def test_mid_range_values_change_the_response(name):
     """The same history with mid-range values differs from the baseline by more than 1e-6 of the
     largest stress (every effect acts; fluid_flow's is slow at literature permeabilities)."""

@@ -203,3 +203,22 @@ def test_load_library_skips_a_killed_write_and_names_a_truncated_run(tmp_path):
     (tmp_path / "b.nc").write_bytes((tmp_path / "a.nc").read_bytes()[:100])
     with pytest.raises(OSError, match=rf"{tmp_path / 'b.nc'}: not a readable netCDF file"):
         load_library(tmp_path, {})
+
+
+def test_the_oracle_sees_a_hidden_compliant_support_and_nothing_in_baseline_data(mesh,
+                                                                               tmp_path):
+    """The same tiny model (2 ms of loading) with the support on a 0.05 mm/N mount (1 ms): the
+    oracle's signal-to-noise (the effect's change on the same specimen over the noise sd) is
+    1.06 at 20 um noise, so above the benchmark's 3 at 5 um (it scales as 1 / noise: 4.2), and
+    exactly 0 without a hidden effect; the trials are digitised to the 10 um quantum."""
+    vs = VirtualSettings(n_trials=1, oracle=True, noise_displacement=5e-6,
+                         noise_correlation=0.5e-3, quantum=1e-5, clip_specimens=False)
+    hidden = {"compliant_support": {"compliance_mm_per_N": 0.05, "relaxation_ms": 1.0}}
+    truth = generate(tmp_path / "support", hidden, 12, [Case("impact", "I")], {"impact": mesh},
+                     MATERIALS, IMPACT, {}, LIBRARY, NUIS, vs)
+    assert truth["oracle_snr"] == pytest.approx(4.0 * 1.0612501654616535, rel=1e-6)
+    trial = read_experiment(tmp_path / "support" / "experiment")[0]
+    assert np.allclose(trial.y / 1e-5, np.round(trial.y / 1e-5), atol=1e-6)
+    none = generate(tmp_path / "none", {}, 12, [Case("impact", "I")], {"impact": mesh},
+                    MATERIALS, IMPACT, {}, LIBRARY, NUIS, vs)
+    assert none["oracle_snr"] == 0.0

@@ -124,6 +124,22 @@ def _settings(candidates):
                              n_starts=2, gap_threshold=0.02)
 
 
+@pytest.mark.parametrize("held,named", [((0.05, 0.015), True), ((0.05, 0.02), False),
+                                         ((0.05, 0.06), False), ((0.004, 0.0045), True)])
+def test_a_named_cause_must_explain_the_held_out_gap_too(held, named):
+    """A supported cause whose model fits the calibration is named only when it also leaves at
+    most residual_fraction (35%) of the held-out gap, or the threshold where that is larger:
+    0.015 of 0.05 passes, 0.02 (40%) does not, nor a held-out gap that grows; a held-out gap
+    already within the threshold (0.004) cannot fail it."""
+    got = answer.decide_answer(
+        "cord_damage", "", 0.05, 0.005, {"none": 0.0, "cord_damage": 1.0},
+        {"cord_damage": {"resolved": True, "calibration_rel_rms": 0.004}}, lambda m: held,
+        name_probability=0.9, residual_fraction=0.35)
+    assert (got.label == "cord_damage") is named, got.reason
+    if not named:
+        assert got.label == "unexplained" and "held-out gap" in got.reason
+
+
 def test_a_clear_single_mechanism_is_named(ems_with_twin):
     """cord_damage data (softening 0.4) against cord_damage and rate_extension (which shortens
     the loading instead): the answer is cord_damage with P > 0.9, as the point decision."""

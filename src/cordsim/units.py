@@ -27,6 +27,7 @@ SUFFIX_TO_SI: dict[str, float] = {
     "_kPa": 1e3,
     "_MPa": 1e6,
     "_N": 1.0,
+    "_mm_per_N": 1e-3,
     "_g": 1e-3,
     "_kg": 1.0,
     "_kg_m3": 1.0,

@@ -18,6 +18,7 @@ from cordsim.gap.library import Case, cases, run_settings
 from cordsim.gap.pipeline import emulator_options
 from cordsim.gap.shipped import sample as shipped_sample
 from cordsim.gap.space import BASELINE, REFINED
+from cordsim.gap.virtual_experiment import trial_ids
 
 GAP = config["gap"]
 GAP_PLAN = gap_plan(GAP, [BASELINE, *GAP["candidates"]])
@@ -263,10 +264,13 @@ rule gap_diagnose_experimental:
 
 
 # The finite-element model as the judge of each blind diagnosis (cordsim.gap.confirm): its
-# baseline and best candidate simulated at their fitted values on every case of the data, on
-# the library's meshes; the gap before and after from those runs
+# baseline and best candidate simulated at their fitted values on every trial of the data
+# (each its own specimen), on the library's meshes; the gap before and after from those runs
 GAP_CASE_KEYS = [case.key for case in cases(GAP["cases"])]
-GAP_CONFIRM_RUNS = [f"{role}__{case}" for role in GAP_CONFIRM_ROLES for case in GAP_CASE_KEYS]
+GAP_TRIALS = {case.key: trial_ids(case, GAP["virtual"]["n_trials"])
+              for case in cases(GAP["cases"])}
+GAP_CONFIRM_RUNS = [f"{role}__{case}__{trial}" for role in GAP_CONFIRM_ROLES
+                    for case in GAP_CASE_KEYS for trial in GAP_TRIALS[case]]
 # the library runs the discretisation mode is emulated from (the baseline and its refinement)
 GAP_MODE_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)
                if GAP_PLAN[run]["effect"] in (BASELINE, REFINED)]
@@ -280,7 +284,7 @@ rule gap_confirm_run:
         mesh=lambda w: f"results/meshes/{GAP_LIBRARY_MESH[Case.from_key(w.case).channel]}.npz",
         report="results/gap/blind/{bcase}/report/gap_report.json",
     output:
-        "results/gap/blind/{bcase}/confirm/{role}__{case}.nc",
+        "results/gap/blind/{bcase}/confirm/{role}__{case}__{trial}.nc",
     params:
         impact=lambda w: GAP_IMPACT if w.case.startswith("impact_") else None,
         indentation=lambda w: (config["indentation"] if w.case.startswith("indentation_")
@@ -292,10 +296,11 @@ rule gap_confirm_run:
     wildcard_constraints:
         role="|".join(GAP_CONFIRM_ROLES),
         case="|".join(re.escape(key) for key in GAP_CASE_KEYS),
+        trial="|".join(sorted({re.escape(t) for ids in GAP_TRIALS.values() for t in ids})),
     log:
-        "results/logs/gap/confirm/{bcase}/{role}__{case}.log",
+        "results/logs/gap/confirm/{bcase}/{role}__{case}__{trial}.log",
     benchmark:
-        "results/benchmarks/gap/confirm/{bcase}/{role}__{case}.tsv"
+        "results/benchmarks/gap/confirm/{bcase}/{role}__{case}__{trial}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
@@ -344,6 +349,11 @@ rule gap_blind_summary:
         confusion="results/tables/gap_blind_confusion.csv",
         thresholds="results/tables/gap_blind_thresholds.csv",
         figure=multiext("results/figures/gap_blind", ".png", ".pdf"),
+        benchmark="results/tables/gap_benchmark.csv",
+        strata="results/tables/gap_benchmark_strata.csv",
+        reliability="results/tables/gap_benchmark_reliability.csv",
+        brier="results/tables/gap_benchmark_brier.csv",
+        benchmark_figure=multiext("results/figures/gap_benchmark", ".png", ".pdf"),
     params:
         cases=sorted(GAP_BLIND),
         threshold_sweep=GAP["blind"]["threshold_sweep"],

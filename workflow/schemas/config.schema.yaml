@@ -453,6 +453,8 @@ properties:
           pair_margin: {type: number, minimum: 0}
           gap_decision: {enum: [pooled, per_channel]}
           name_probability: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1}
+          specimen_extrapolation: {type: number, minimum: 0, maximum: 1}
+          velocity_sd_m_s: {type: number, exclusiveMinimum: 0, maximum: 1}
           max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
           n_starts: {type: integer, minimum: 1, maximum: 100}
           seed: {type: integer, minimum: 0}
@@ -465,7 +467,9 @@ properties:
         type: object
         additionalProperties: false
         required: [impact_mesh, indentation_mesh, n_trials, velocity_sd_m_s, scale_sd,
-                   noise_displacement_mm, noise_force_N, timing_offset_sd_ms, sample_rate_Hz]
+                   noise_displacement_mm, noise_force_N, timing_offset_sd_ms, sample_rate_Hz,
+                   noise_correlation_ms, quantum_mm, clip_specimens, oracle,
+                   velocity_measurement_sd_m_s]
         properties:
           impact_mesh: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
           indentation_mesh: {type: string, pattern: "^indentation_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
@@ -476,6 +480,11 @@ properties:
           noise_force_N: {type: number, minimum: 0, maximum: 1}
           timing_offset_sd_ms: {type: number, minimum: 0, maximum: 2}
           sample_rate_Hz: {type: number, minimum: 100, maximum: 1000000}
+          noise_correlation_ms: {type: number, minimum: 0, exclusiveMaximum: 10}
+          quantum_mm: {type: number, minimum: 0, exclusiveMaximum: 1}
+          clip_specimens: {type: boolean}
+          oracle: {type: boolean}
+          velocity_measurement_sd_m_s: {type: [number, "null"], minimum: 0, maximum: 1}
       paper:
         type: object
         additionalProperties: false

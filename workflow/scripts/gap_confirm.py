@@ -15,8 +15,11 @@ log = script_logging(snakemake.log[0])
 p = snakemake.params
 with open(snakemake.input.report) as fh:
     report = json.load(fh)
-runs = {tuple(Path(f).stem.split("__")): read_netcdf(f) for f in snakemake.input.runs}
-curves = {key: (ds.x.values, ds.y.values) for key, ds in runs.items()}
+curves = {}
+for f in snakemake.input.runs:  # <role>__<case>__<trial>.nc: the run of trial <case>#<trial>
+    role, case, trial = Path(f).stem.split("__")
+    ds = read_netcdf(f)
+    curves[(role, f"{case}#{trial}")] = (ds.x.values, ds.y.values)
 ems, _ = emulators_from_library(read_library(snakemake.input.mode_runs),
                                 nuisance_bounds(p.nuisance), **p.emulator)
 modes = {case: em for (effect, case), em in ems.items() if effect == REFINED}

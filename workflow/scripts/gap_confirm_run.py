@@ -1,5 +1,5 @@
 """One finite-element run of a blind diagnosis's baseline or best candidate at its fitted values
-for one case (cordsim.gap.confirm): results/gap/blind/<case>/confirm/<role>__<case>.nc."""
+for one trial (cordsim.gap.confirm): results/gap/blind/<case>/confirm/<role>__<case>__<trial>.nc."""
 
 import json
 
@@ -16,11 +16,12 @@ numba.set_num_threads(snakemake.threads)
 p, w = snakemake.params, snakemake.wildcards
 with open(snakemake.input.report) as fh:
     report = json.load(fh)
-point = run_point(report, w.role, w.case, nuisance_bounds(p.nuisance))
+trial = f"{w.case}#{w.trial}"
+point = run_point(report, w.role, trial, nuisance_bounds(p.nuisance))
 ds = run_case(Case.from_key(w.case), load(snakemake.input.mesh), p.materials, point, p.impact,
               p.indentation, p.library)
 ds.attrs.update(role=w.role, model=model_of(report, w.role), source_hash=p.source_hash,
                 threads=snakemake.threads)
 write_netcdf(ds, snakemake.output[0])
-log.info("%s %s (%s) at %s: %.1f s", w.role, w.case, model_of(report, w.role), point,
+log.info("%s %s (%s) at %s: %.1f s", w.role, trial, model_of(report, w.role), point,
          ds.attrs["wall_time_s"])

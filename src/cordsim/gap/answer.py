@@ -15,8 +15,12 @@ presence probability is P(a) = sum of p_m over the models m that contain a. With
 ``none`` and ``unexplained`` keep the meaning of the point decision
 (:func:`cordsim.gap.decision.decide`): ``none`` when the calibration gap is within the
 threshold; ``unexplained`` when the answer's most probable model does not resolve the gap
-(remove more of it than its emulator's error), leaves more than ``residual_fraction`` of it or
-does not shrink the held-out gap.
+(remove more of it than its emulator's error), or leaves more than ``residual_fraction`` of
+the calibration gap or of the held-out gap (each or its threshold, where larger): a model that
+fits the calibration but predicts the held-out trials no better than halfway has not explained
+the gap, it has absorbed it (on emulator-level cases an unloading slowed 2.5-fold, the paper's
+gap, was fitted by cord damage and pia tearing at the ends of their ranges and left 70% of the
+held-out gap).
 """
 
 from __future__ import annotations
@@ -119,8 +123,11 @@ def decide_answer(point_cause: str, point_reason: str, gap: float, threshold: fl
     elif row["calibration_rel_rms"] > max(threshold, residual_fraction * gap):
         why = (f"its model {model} leaves {row['calibration_rel_rms']:.4f} of {gap:.4f} (more "
                f"than residual_fraction {residual_fraction} and threshold {threshold:.4f})")
-    elif (held := held_gaps(model)) is not None and not held[1] < held[0]:
-        why = f"its model {model} does not shrink the held-out gap"
+    elif ((held := held_gaps(model)) is not None
+          and held[1] > max(threshold, residual_fraction * held[0])):
+        why = (f"its model {model} leaves {held[1]:.4f} of the held-out gap {held[0]:.4f} "
+               f"(more than residual_fraction {residual_fraction} and threshold "
+               f"{threshold:.4f})")
     else:
         return Answer(name, members, kind, prob, model,
                       f"P = {prob:.3f} > name_probability {name_probability}; calibration gap "

@@ -147,15 +147,19 @@ def confusion(df: pd.DataFrame) -> pd.DataFrame:
     return pd.crosstab(df["expected"], df["cause"])
 
 
+def plot_confusion(ax, conf: pd.DataFrame) -> None:
+    """A confusion table as a heat map with its counts written in."""
+    ax.imshow(conf.values, cmap="Blues")
+    ax.set_xticks(range(conf.shape[1]), conf.columns, rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(range(conf.shape[0]), conf.index, fontsize=7)
+    for (i, j), v in np.ndenumerate(conf.values):
+        ax.text(j, i, str(v), ha="center", va="center", fontsize=8)
+
+
 def figure(df: pd.DataFrame):
     """Confusion table and held-out gap before / after per case (virtual data)."""
-    conf = confusion(df)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
-    a1.imshow(conf.values, cmap="Blues")
-    a1.set_xticks(range(conf.shape[1]), conf.columns, rotation=45, ha="right", fontsize=7)
-    a1.set_yticks(range(conf.shape[0]), conf.index, fontsize=7)
-    for (i, j), v in np.ndenumerate(conf.values):
-        a1.text(j, i, str(v), ha="center", va="center", fontsize=8)
+    plot_confusion(a1, confusion(df))
     a1.set(xlabel="diagnosed cause", ylabel="expected (withheld truth)",
            title=f"{(df.outcome == 'correct').sum()} of {len(df)} correct")
     x = np.arange(len(df))

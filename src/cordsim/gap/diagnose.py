@@ -105,6 +105,8 @@ class DiagnosisSettings:
     n_starts: int = 4
     seed: int = 0
     discretisation_amplitude: tuple[float, float] = (0.0, 3.0)
+    specimen_extrapolation: float = 0.25
+    velocity_sd: float = 0.05
 
     def __post_init__(self) -> None:
         _check("calibration", self.calibration, len(self.calibration) > 0, "at least one case")
@@ -130,6 +132,9 @@ class DiagnosisSettings:
                isinstance(self.name_probability, (int, float))
                and 0.5 < self.name_probability < 1, "(0.5, 1)")
         _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
+        _check("specimen_extrapolation", self.specimen_extrapolation,
+               0.0 <= self.specimen_extrapolation <= 1.0, "[0, 1]")
+        _check("velocity_sd_m_s", self.velocity_sd, 0.0 < self.velocity_sd <= 1.0, "(0, 1]")
         amp = self.discretisation_amplitude
         _check("discretisation_amplitude", list(amp),
                len(amp) == 2 and 0.0 <= amp[0] < amp[1] <= 10.0,
@@ -141,13 +146,16 @@ class DiagnosisSettings:
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
                    "seed", "discretisation_amplitude", "emulator_margin", "pair_margin",
-                   "noise_multiple", "gap_decision", "name_probability"}
+                   "noise_multiple", "gap_decision", "name_probability",
+                   "specimen_extrapolation", "velocity_sd_m_s"}
         unknown = sorted(set(section) - allowed)
         _check("keys", unknown, not unknown, f"{sorted(allowed)}")
         kw = {k: tuple(v) if k == "discretisation_amplitude" else v
-              for k, v in section.items() if k not in ("timing_offset_max_ms", "calibration")}
+              for k, v in section.items()
+              if k not in ("timing_offset_max_ms", "calibration", "velocity_sd_m_s")}
         return cls(calibration=tuple(section["calibration"]), candidates=tuple(candidates),
-                   tau_max=1e-3 * section.get("timing_offset_max_ms", 0.5), **kw)
+                   tau_max=1e-3 * section.get("timing_offset_max_ms", 0.5),
+                   velocity_sd=section.get("velocity_sd_m_s", 0.05), **kw)
 
 
 def emulators_from_library(datasets: Mapping[str, xr.Dataset],
@@ -248,7 +256,9 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                          frozenset(t.case.key for t in cal))
         preds[name] = pred
         fits[name] = fit_model(pred, cal, settings.tau_max, settings.n_starts, settings.seed,
-                               max_rel_se=settings.max_rel_se)
+                               max_rel_se=settings.max_rel_se,
+                               specimen_margin=settings.specimen_extrapolation,
+                               velocity_sd=settings.velocity_sd)
         log.info("%s: BIC %.1f (k = %d, n_eff = %.0f)", name, fits[name].bic, fits[name].k,
                  fits[name].n_eff)
 
@@ -257,7 +267,8 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         if held:
             values, taus, res = refit_specimens(preds[name], held, fits[name].values,
                                                 settings.tau_max, settings.n_starts,
-                                                settings.seed)
+                                                settings.seed, settings.specimen_extrapolation,
+                                                settings.velocity_sd)
             out["held_out"] = gap_split(held, res, settings.split_compression)
             out["_held"] = (values, taus, res)
         return out
@@ -287,7 +298,9 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
                 "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
                 "delta_bic": f.bic - fits[space.BASELINE].bic,
                 "parameters": {k: v for k, v in f.values.items() if "." in k},
-                "nuisances": {k: v for k, v in f.values.items() if "." not in k},
+                "discretisation": {k: v for k, v in f.values.items()
+                                   if k.startswith(space.DISCRETISATION)},
+                "specimens": f.specimens(),
                 "identifiability": _ident(f), "calibration_rel_rms": cal_rms,
                 "emulator_error": em_err, "log_evidence": log_z[name],
                 "probability": probs[name],
@@ -361,10 +374,9 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
         "alternatives": alternatives(chosen, ranking, settings.bic_margin),
         "shrinkage": shrink,
         "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
-        # per case, the values each of the two models was fitted (or refitted) to there, and
+        # per trial, the values each of the two models was fitted (or refitted) to there, and
         # the trials' timing offsets: what cordsim.gap.confirm simulates
-        "fitted": {m: {"values": {c: f.values_for(c) for c in sorted({t.case.key for t in
-                                                                       trials})},
+        "fitted": {m: {"values": {t.name: f.values_for(t.name) for t in trials},
                        "taus": f.taus} for m, f in ((space.BASELINE, base_fit),
                                                     (chosen, chosen_fit))},
         "settings": {**asdict(settings), "tau_max_s": settings.tau_max},
@@ -380,7 +392,7 @@ def _with_held(fit: FitResult, ev: Mapping[str, Any]) -> FitResult:
         return fit
     values, taus, res = ev["_held"]
     return dataclasses.replace(fit, taus={**fit.taus, **taus}, residuals={**fit.residuals, **res},
-                               case_values={**fit.case_values, **values})
+                               trial_values={**fit.trial_values, **values})
 
 
 def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitResult]]

@@ -74,7 +74,9 @@ def _bics(protocol: tuple[str, ...], truth: str, models: Sequence[str], truth_em
         pred = Predictor(model_for(name), ems, settings.discretisation_amplitude,
                          frozenset(protocol))
         bics[name] = fit_model(pred, list(data.trials), settings.tau_max, settings.n_starts,
-                               settings.seed, identify=False).bic
+                               settings.seed, identify=False,
+                               specimen_margin=settings.specimen_extrapolation,
+                               velocity_sd=settings.velocity_sd).bic
     return bics
 
 

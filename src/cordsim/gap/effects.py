@@ -32,6 +32,10 @@ from typing import Any
 from cordsim.materials.params import validate, validate_variants
 
 
+#: the part name of effects on the impact's support rather than on a material
+SUPPORT = "support"
+
+
 @dataclass(frozen=True)
 class EffectParameter:
     """One effect parameter: config-style name, unit, literature range [low, high], the value that
@@ -47,7 +51,8 @@ class EffectParameter:
 
 @dataclass(frozen=True)
 class Effect:
-    """An effect: which part it changes (``cord`` or ``pia``), what it is, its parameters."""
+    """An effect: which part it changes (``cord``, ``pia``, or ``support``: the impact's
+    support, not a material), what it is, its parameters."""
 
     name: str
     part: str
@@ -99,10 +104,15 @@ _DESCRIPTIONS: dict[str, tuple[str, str]] = {
                        "(species or test differences in the pia fit). It stiffens loading and "
                        "reduces the peak compression, the opposite of pia tearing, and involves "
                        "no cord mechanism."),
+    "compliant_support": ("support", "Outside the candidates: the specimen's support on a "
+                          "massless spring and dashpot (cordsim.solver.rigid.MountedBody; "
+                          "impact only) instead of rigid. It gives under the load and returns "
+                          "with a delay, so the pellet's unloading is slower and its maximum "
+                          "displacement larger, with no change in the tissue."),
 }
 
 _CANDIDATE_NAMES = ("rate_extension", "cord_damage", "pia_failure", "fluid_flow")
-_OUTSIDE_NAMES = ("cord_stiffness", "pia_stiffening")
+_OUTSIDE_NAMES = ("cord_stiffness", "pia_stiffening", "compliant_support")
 
 
 def _effect(name: str) -> Effect:
@@ -176,7 +186,8 @@ def apply(materials: Mapping[str, Mapping], effects: Mapping[str, Mapping[str, f
     """New materials mapping (config form: same keys/units as config/config.yaml
     `materials:`) with every named effect (candidate or outside; two at once allowed, also
     two on the same part) applied with the given parameter values; raises ValueError naming
-    effect, parameter, value and allowed range for out-of-range or unknown names."""
+    effect, parameter, value and allowed range for out-of-range or unknown names. An effect on
+    the support is checked and left to :func:`support_settings`."""
     known = {**CANDIDATES, **OUTSIDE}
     out = copy.deepcopy({k: dict(v) for k, v in materials.items()})
     touched = set()
@@ -184,6 +195,9 @@ def apply(materials: Mapping[str, Mapping], effects: Mapping[str, Mapping[str, f
         if name not in known:
             raise ValueError(f"effect {name!r} is unknown; allowed: {', '.join(known)}")
         effect = known[name]
+        if effect.part == SUPPORT:  # not a material: support_settings
+            _checked(effect, values)
+            continue
         if effect.part not in out:
             raise ValueError(f"effect {name}: materials has no part {effect.part!r}")
         _APPLY[name](out[effect.part], _checked(effect, values))
@@ -197,4 +211,16 @@ def apply(materials: Mapping[str, Mapping], effects: Mapping[str, Mapping[str, f
     return out
 
 
-__all__ = ["CANDIDATES", "OUTSIDE", "Effect", "EffectParameter", "apply", "effects_table_path"]
+def support_settings(effects: Mapping[str, Mapping[str, float]]) -> dict[str, float]:
+    """The impact settings (:class:`cordsim.scenarios.impact_settings.ImpactSettings` fields,
+    SI) that the support effects among ``effects`` set: none, or the compliant support's."""
+    values = effects.get("compliant_support")
+    if values is None:
+        return {}
+    v = _checked(OUTSIDE["compliant_support"], values)
+    return {"support_compliance": 1e-3 * v["compliance_mm_per_N"],
+            "support_relaxation": 1e-3 * v["relaxation_ms"]}
+
+
+__all__ = ["CANDIDATES", "OUTSIDE", "SUPPORT", "Effect", "EffectParameter", "apply",
+           "effects_table_path", "support_settings"]

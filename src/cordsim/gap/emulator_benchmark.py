@@ -8,7 +8,8 @@ nuisances, uniform within their bounds, and a discretisation-mode amplitude unif
 (design and validation), while the diagnosis uses those of the design runs only, so the data
 differ from the diagnosis' emulators by about an emulator error; impact trials are sampled at
 4,500 Hz up to the pellet's return with a timing offset (sd ``timing_offset_sd``), and every
-sample gets white noise of ``noise_rel`` times the case's peak. The curves are the emulators',
+sample gets white noise of ``noise_rel`` times the trial's peak
+(:mod:`cordsim.gap.measurement`). The curves are the emulators',
 not the finite-element model's: the benchmark says how the rules behave where the emulators are
 right, not how the diagnosis does on simulated or measured experiments.
 
@@ -29,12 +30,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from cordsim.analysis import until_return
 from cordsim.gap import blind, emulator, space
 from cordsim.gap.diagnose import DiagnosisSettings, diagnose
 from cordsim.gap.fit import Predictor, model_for
 from cordsim.gap.library import Case
-from cordsim.gap.trials import IMPACT_SAMPLE_RATE_HZ, Trial
+from cordsim.gap.measurement import Measurement, measure_trajectory, peak, timing_offset
+from cordsim.gap.trials import Trial
 
 Emulators = Mapping[tuple[str, str], emulator.Emulator]
 
@@ -65,21 +66,21 @@ def synthetic_case(name: str, model: str, truth_ems: Emulators, cases: Sequence[
     pred = Predictor(model_for(model), truth_ems, settings.discretisation_amplitude)
     draw = {d.key: d.from_unit(float(rng.uniform())) for d in pred.dims
             if "." in d.key or d.key.startswith(space.DISCRETISATION)}
+    m = Measurement(timing_offset_sd_s=timing_offset_sd)
     trials = []
     for case in cases:
         values = {**draw, **{d.key: d.from_unit(float(rng.uniform())) for d in pred.dims
                              if d.key not in draw}}
         x, y = pred.curve(case.key, values)
-        peak = float(np.max(np.abs(y)))
-        for k in range(n_trials if case.channel == "impact" else 1):
-            if case.channel == "impact":
-                tau = float(rng.normal(0.0, timing_offset_sd))
-                t = np.arange(0.0, x[-1] - abs(tau), 1.0 / IMPACT_SAMPLE_RATE_HZ)
-                t, d = until_return(t, np.interp(t - tau, x, y, left=0.0))
-            else:
-                t, d = x[x > 0.0], y[x > 0.0]
-            trials.append(Trial(case, str(k + 1), t, d + rng.normal(0.0, noise_rel * peak, d.size),
-                                "virtual"))
+        if case.channel == "impact":
+            for k in range(n_trials):
+                tau = timing_offset(m, rng)
+                t, d = measure_trajectory(x, y, tau, noise_rel * peak(x, y, tau, m), m, rng)
+                trials.append(Trial(case, str(k + 1), t, d, "virtual"))
+        else:
+            t, d = x[x > 0.0], y[x > 0.0]
+            d = d + rng.normal(0.0, noise_rel * float(np.max(np.abs(y))), d.size)
+            trials.append(Trial(case, "1", t, d, "virtual"))
     effects: dict[str, dict[str, float]] = {}
     for key, v in draw.items():
         if "." in key:
@@ -128,9 +129,24 @@ def table(rows: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def main(argv: Sequence[str] | None = None) -> None:
+def development_emulators(library: str, config: Sequence[str]
+                           ) -> tuple[Emulators, Emulators, dict[str, Any], DiagnosisSettings]:
+    """(truth emulators: fitted on the design and validation runs, diagnosis emulators: the
+    design runs only, their checks, the diagnosis settings) of a library folder and its
+    configuration files: what an emulator-level benchmark draws from and diagnoses with."""
     from cordsim.gap import pipeline
     from cordsim.gap.diagnose import emulators_from_library
+
+    cfg = pipeline.load_config(config)
+    lib = pipeline.load_library(library, cfg)
+    opts = pipeline.emulator_options(cfg["gap"]["library"])
+    bounds = pipeline.nuisance(cfg)
+    ems, checks = emulators_from_library(lib, bounds, **opts)
+    truth_ems, _ = emulators_from_library(lib, bounds, **opts, training=("d", "v"))
+    return truth_ems, ems, checks, pipeline.diagnosis_settings(cfg)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--library", required=True)
@@ -140,14 +156,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", required=True, help="CSV of the per-case rows")
     a = ap.parse_args(argv)
-    cfg = pipeline.load_config(a.config)
-    lib = pipeline.load_library(a.library, cfg)
-    opts = pipeline.emulator_options(cfg["gap"]["library"])
-    bounds = pipeline.nuisance(cfg)
-    ems, checks = emulators_from_library(lib, bounds, **opts)
-    truth_ems, _ = emulators_from_library(lib, bounds, **opts, training=("d", "v"))
-    rows = run(truth_ems, ems, checks, pipeline.diagnosis_settings(cfg), a.noise,
-               a.cases_per_level, a.seed)
+    truth_ems, ems, checks, settings = development_emulators(a.library, a.config)
+    rows = run(truth_ems, ems, checks, settings, a.noise, a.cases_per_level, a.seed)
     rows.to_csv(a.out, index=False)
     print(table(rows).to_markdown(index=False))
 

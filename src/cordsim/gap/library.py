@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from cordsim.gap import space
-from cordsim.gap.effects import apply
+from cordsim.gap.effects import apply, support_settings
 from cordsim.mesh import Mesh
 from cordsim.scenarios import impact, impact_settings, indentation
 
@@ -187,7 +187,7 @@ def run_case(case: Case, mesh: Mesh, materials: Mapping[str, Mapping[str, Any]],
         st = impact_settings.settings_from_config(common)
         # no field frames: a library run is read for its trajectory only
         st = dataclasses.replace(st, friction=nuis["friction"], support_friction=nuis["friction"],
-                                 field_output_interval=0.0)
+                                 field_output_interval=0.0, **support_settings(effects))
         pellet = impact_settings.pellet_from_config(common, case.label)
         pellet = dataclasses.replace(pellet, velocity=nuis["velocity_m_s"])
         ds = impact.run_impact(mesh, mats, pellet, st)
@@ -199,6 +199,9 @@ def run_case(case: Case, mesh: Mesh, materials: Mapping[str, Mapping[str, Any]],
         y = np.interp(x, t, d)
         cost = ds.attrs["total_wall_time_s"]
     else:
+        if support_settings(effects):
+            raise ValueError(f"case {case.key}: compliant_support is an impact-only effect (the "
+                             "indentation's support stays rigid)")
         targets = {float(r["rate_per_s"]): r["target_dt_us"] for r in settings["indentation_rates"]}
         if case.rate not in targets:
             raise ValueError(f"gap.library.indentation_rates: no entry for rate {case.rate:g} /s;"

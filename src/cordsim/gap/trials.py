@@ -30,13 +30,15 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class Trial:
-    """One curve: its case, trial id, abscissa (s or compression), ordinate (m or N), source."""
+    """One curve: its case, trial id, abscissa (s or compression), ordinate (m or N), source,
+    and an impact trial's measured velocity (m/s) when its file gives one."""
 
     case: Case
     trial: str
     x: np.ndarray
     y: np.ndarray
     source: str
+    velocity: float | None = None
 
     @property
     def name(self) -> str:
@@ -70,7 +72,8 @@ def read_experiment(root: str | Path) -> list[Trial]:
         df = read_curve(path, "impact")
         t, d = resampled(path, df.time.to_numpy(float), df.displacement.to_numpy(float))
         out.append(Trial(Case("impact", str(df.pellet.iloc[0])), str(int(df.trial.iloc[0])),
-                         t, d, str(df.source.iloc[0])))
+                         t, d, str(df.source.iloc[0]),
+                         float(df.velocity.iloc[0]) if "velocity" in df else None))
     for path in listed(root / "indentation", "*.csv"):
         df = read_curve(path, "indentation")
         out.append(Trial(Case("indentation", f"{float(df.compression_rate.iloc[0]):g}"),
@@ -83,10 +86,16 @@ def read_experiment(root: str | Path) -> list[Trial]:
 
 
 def write_impact_trial(path: str | Path, pellet: str, trial: int, t: np.ndarray,
-                       d: np.ndarray, source: str = "virtual") -> None:
-    """One impact trial file (times s, displacements m, written in ms and mm)."""
-    write_csv(pd.DataFrame({"pellet": pellet, "trial": int(trial), "time_ms": 1e3 * t,
-                            "displacement_mm": 1e3 * d, "source": source}), path)
+                       d: np.ndarray, source: str = "virtual", velocity: float | None = None
+                       ) -> None:
+    """One impact trial file (times s, displacements m, written in ms and mm; the measured
+    impact velocity, m/s, when given)."""
+    df = pd.DataFrame({"pellet": pellet, "trial": int(trial), "time_ms": 1e3 * t,
+                       "displacement_mm": 1e3 * d})
+    if velocity is not None:
+        df["velocity_m_s"] = float(velocity)
+    df["source"] = source
+    write_csv(df, path)
 
 
 def write_indentation_curve(path: str | Path, rate: float, c: np.ndarray, f: np.ndarray,

@@ -5,12 +5,17 @@ a candidate, an effect outside the candidate list, or two at once -- on a mesh o
 library's (so discretisation mismatch is part of the test, as with real data), with:
 
 * specimen variability: each trial is its own specimen, its impact velocity ~ N(v0, sd), friction
-  ~ U(nuisance bounds) and cross-section scale ~ N(1, sd), clipped to the nuisance bounds;
+  ~ U(nuisance bounds) and cross-section scale ~ N(1, sd), clipped to the nuisance bounds unless
+  ``clip_specimens`` is off (specimens beyond the library's bounds, as real ones may be);
 * the experiment's sampling (impact: 4,500 Hz from the detected first contact; indentation: every
   ``compression_step``), a timing offset per impact trial ~ N(0, sd) (the camera's first-contact
-  frame), and Gaussian measurement noise;
+  frame), and Gaussian measurement noise, on the impact channel optionally correlated over
+  ``noise_correlation_ms`` and digitised to ``quantum_mm`` (:mod:`cordsim.gap.measurement`);
+  with ``velocity_measurement_sd_m_s``, each impact file gives its specimen's velocity as
+  measured (the true one plus that sd of error), as high-speed video gives it;
 * impact trials cut at the pellet's return (the first sample at or below zero after the peak);
-  indentation: the mean force over the rate's specimens and its sd, one file per rate.
+  indentation: the mean force over the rate's specimens and its sd, one file per rate;
+* with ``oracle``, every specimen also without the hidden effects: the truth's signal-to-noise.
 
 Files follow the ``data/experimental/`` schema with ``source = virtual`` on every row
 (``<out>/experiment/``); the truth (effects and values, every specimen's draw, offsets, noise,
@@ -27,9 +32,10 @@ from typing import Any
 
 import numpy as np
 
-from cordsim.analysis import until_return
 from cordsim.gap import space
 from cordsim.gap.library import Case, run_case
+from cordsim.gap.benchmark import oracle_snr
+from cordsim.gap.measurement import Measurement, measure_trajectory, sampled
 from cordsim.gap.trials import write_impact_trial, write_indentation_curve
 from cordsim.io import write_json
 from cordsim.mesh import Mesh
@@ -51,6 +57,11 @@ class VirtualSettings:
     noise_force: float = 0.02
     timing_offset_sd: float = 0.1e-3
     sample_rate: float = 4500.0
+    noise_correlation: float = 0.0
+    quantum: float = 0.0
+    clip_specimens: bool = True
+    oracle: bool = False
+    velocity_measurement_sd: float | None = None
 
     def __post_init__(self) -> None:
         _check("n_trials", self.n_trials, 1 <= self.n_trials <= 50, "[1, 50]")
@@ -62,13 +73,29 @@ class VirtualSettings:
         _check("timing_offset_sd_ms", self.timing_offset_sd * 1e3,
                0 <= self.timing_offset_sd <= 2e-3, "[0, 2]")
         _check("sample_rate_Hz", self.sample_rate, 100 <= self.sample_rate <= 1e6, "[100, 1e6]")
+        _check("noise_correlation_ms", self.noise_correlation * 1e3,
+               0 <= self.noise_correlation < 1e-2, "[0, 10)")
+        _check("quantum_mm", self.quantum * 1e3, 0 <= self.quantum < 1e-3, "[0, 1)")
+        sd = self.velocity_measurement_sd
+        _check("velocity_measurement_sd_m_s", sd, sd is None or 0 <= sd <= 1, "null or [0, 1]")
+        for key in ("clip_specimens", "oracle"):
+            _check(key, getattr(self, key), isinstance(getattr(self, key), bool), "true or false")
+
+    def measurement(self) -> Measurement:
+        """The impact channel's measurement model."""
+        return Measurement(self.noise_correlation, self.quantum, self.timing_offset_sd,
+                           self.sample_rate)
 
     @classmethod
     def from_config(cls, section: Mapping[str, Any]) -> VirtualSettings:
         keys = {"n_trials": "n_trials", "velocity_sd_m_s": "velocity_sd", "scale_sd": "scale_sd",
                 "noise_displacement_mm": "noise_displacement", "noise_force_N": "noise_force",
-                "timing_offset_sd_ms": "timing_offset_sd", "sample_rate_Hz": "sample_rate"}
-        factor = {"noise_displacement_mm": 1e-3, "timing_offset_sd_ms": 1e-3}
+                "timing_offset_sd_ms": "timing_offset_sd", "sample_rate_Hz": "sample_rate",
+                "noise_correlation_ms": "noise_correlation", "quantum_mm": "quantum",
+                "clip_specimens": "clip_specimens", "oracle": "oracle",
+                "velocity_measurement_sd_m_s": "velocity_measurement_sd"}
+        factor = {"noise_displacement_mm": 1e-3, "timing_offset_sd_ms": 1e-3,
+                  "noise_correlation_ms": 1e-3, "quantum_mm": 1e-3}
         unknown = sorted(set(section) - set(keys) - {"impact_mesh", "indentation_mesh"})
         _check("keys", unknown, not unknown, f"{sorted(keys)}, impact_mesh, indentation_mesh")
         return cls(**{keys[k]: v * factor[k] if k in factor else v
@@ -99,11 +126,18 @@ def _specimen(rng: np.random.Generator, v0: float, nuisance: Mapping[str, tuple[
               vs: VirtualSettings) -> dict[str, float]:
     def clip(key, value):
         lo, hi = nuisance[key]
-        return float(min(max(value, lo), hi))
+        return float(min(max(value, lo), hi)) if vs.clip_specimens else float(value)
     lo, hi = nuisance["friction"]
     return {"velocity_m_s": clip("velocity_m_s", rng.normal(v0, vs.velocity_sd)),
             "friction": float(rng.uniform(lo, hi)),
             "cord_scale": clip("cord_scale", rng.normal(1.0, vs.scale_sd))}
+
+
+def trial_ids(case: Case, n_trials: int) -> list[str]:
+    """The trial ids :func:`generate` writes for a case (its trials' names are
+    ``<case>#<id>``): one per specimen of an impact, one mean curve of an indentation rate."""
+    return ([str(k + 1) for k in range(n_trials)] if case.channel == "impact"
+            else [f"rate_{case.label}"])
 
 
 def generate(out: str | Path, effects: Mapping[str, Mapping[str, float] | None], seed: int,
@@ -112,7 +146,10 @@ def generate(out: str | Path, effects: Mapping[str, Mapping[str, float] | None],
              indentation_section: Mapping[str, Any], library_settings: Mapping[str, Any],
              nuisance: Mapping[str, tuple[float, float]], vs: VirtualSettings) -> dict[str, Any]:
     """Write the trials of every case to ``out/experiment`` and the truth to ``out/truth``;
-    returns the truth. ``meshes``: channel -> the mesh the trials are made on."""
+    returns the truth. ``meshes``: channel -> the mesh the trials are made on. With
+    ``vs.oracle`` every specimen is also simulated without the hidden effects, and the truth
+    holds the oracle's signal-to-noise (:func:`cordsim.gap.benchmark.oracle_snr`: the effect's
+    change on the same specimens, at the same sampling, over the noise sd)."""
     out = Path(out)
     rng = np.random.default_rng(seed)
     hidden = draw_effects(effects, rng)
@@ -123,33 +160,50 @@ def generate(out: str | Path, effects: Mapping[str, Mapping[str, float] | None],
                              "settings": asdict(vs), "meshes": {c: m.meta for c, m in
                                                                  meshes.items()},
                              "trials": []}
+    changes, noise_sds = [], []  # the oracle's: the effect's change on the same specimens
     for case in case_list:
-        curves = []
+        curves, baselines = [], []
         for k in range(vs.n_trials):
             spec = _specimen(rng, v0, nuisance, vs)
             ds = run_case(case, meshes[case.channel], materials, {**flat, **spec},
                           impact_section, indentation_section, library_settings)
             x, y = ds.x.values, ds.y.values
+            y0 = None
+            if vs.oracle:
+                y0 = (y if not hidden else run_case(
+                    case, meshes[case.channel], materials, spec, impact_section,
+                    indentation_section, library_settings).y.values)
             row = {"case": case.key, "trial": k + 1, **spec}
             if case.channel == "impact":
+                m = vs.measurement()
                 tau = float(rng.normal(0.0, vs.timing_offset_sd))
-                t = np.arange(0.0, x[-1] - abs(tau), 1.0 / vs.sample_rate)
-                d = np.interp(t - tau, x, y, left=0.0)
-                t, d = until_return(t, d)
-                noisy = d + rng.normal(0.0, vs.noise_displacement, d.size)
+                t, noisy = measure_trajectory(x, y, tau, vs.noise_displacement, m, rng)
+                measured = (None if vs.velocity_measurement_sd is None else
+                            spec["velocity_m_s"] + rng.normal(0.0, vs.velocity_measurement_sd))
                 write_impact_trial(out / "experiment" / "impact" / f"{case.label}_{k + 1:02d}.csv",
-                                   case.label, k + 1, t, noisy)
+                                   case.label, k + 1, t, noisy, velocity=measured)
                 row["timing_offset_s"] = tau
+                row["measured_velocity_m_s"] = measured
+                if y0 is not None:
+                    changes.append(sampled(x, y, tau, m)[1] - np.interp(t - tau, x, y0, left=0.0))
+                    noise_sds.append(vs.noise_displacement)
             else:
                 curves.append(y)
+                baselines.append(y0)
             truth["trials"].append(row)
         if curves:
             c = np.vstack(curves)
             keep = x > 0.0
+            if vs.oracle:
+                changes.append((c - np.vstack(baselines)).mean(axis=0)[keep])
+                noise_sds.append(vs.noise_force)
             mean = c.mean(axis=0)[keep] + rng.normal(0.0, vs.noise_force, int(keep.sum()))
             sd = c.std(axis=0, ddof=1)[keep] if len(curves) > 1 else None
-            write_indentation_curve(out / "experiment" / "indentation" / f"rate_{case.label}.csv",
+            write_indentation_curve(out / "experiment" / "indentation"
+                                    / f"{trial_ids(case, 1)[0]}.csv",
                                     case.rate, x[keep], np.maximum(mean, 0.0), sd)
+    if vs.oracle:
+        truth["oracle_snr"] = oracle_snr(changes, noise_sds)
     write_json(truth, out / "truth" / "truth.json")
     return truth
 

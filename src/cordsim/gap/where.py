@@ -29,7 +29,7 @@ log = logging.getLogger(__name__)
 
 def model_at(pred: Predictor, fit: FitResult, trial: Trial) -> np.ndarray:
     """The fitted model's curve at the trial's abscissae (its timing offset applied)."""
-    x, y = pred.curve(trial.case.key, fit.values_for(trial.case.key))
+    x, y = pred.curve(trial.case.key, fit.values_for(trial.name))
     if trial.case.channel == "impact":
         return shift_curve(trial, x, y, fit.taus.get(trial.name, 0.0))
     return np.interp(trial.x, x, y)

@@ -78,6 +78,9 @@ def write_deck(mesh: Mesh, materials: Mapping[str, Mapping[str, Any]], case_sett
 def case_lines(mesh: Mesh, case: ImpactCase) -> list[str]:
     """The cards after the mesh: controls, database, boundary conditions, pellet and support."""
     pellet, s = case.pellet, case.settings
+    if s.support_compliance > 0.0:
+        raise ValueError(f"impact support_compliance = {s.support_compliance * 1e3:g} mm/N: the "
+                         "deck writes the rigid support (*RIGIDWALL_PLANAR) only; allowed: 0")
     sets = node_set_ids(mesh)
     next_sid = max(sets.values(), default=0) + 1
     shrink = (1.0 + s.prestretch) ** -0.5

@@ -29,7 +29,7 @@ from cordsim.solver.contact import ContactPair
 from cordsim.solver.engine import Engine
 from cordsim.solver.model import NodalBC
 from cordsim.solver.relax import RelaxResult, relax, restore
-from cordsim.solver.rigid import FlatCylinder, FreeBody, Plane, PrescribedBody
+from cordsim.solver.rigid import FlatCylinder, FreeBody, MountedBody, Plane, PrescribedBody
 
 
 def axis_end_node(mesh) -> int:
@@ -100,10 +100,11 @@ def axial_force(eng: Engine, mesh) -> float:
     return float(eng.f_int[end, 2].sum())
 
 
-def add_pellet_and_support(eng: Engine, mesh, pellet: Pellet,
-                           settings: ImpactSettings) -> tuple[FreeBody, PrescribedBody]:
-    """Put the support under the relaxed specimen and the pellet ``settings.gap`` above it, both
-    in contact with the ``outer`` nodes (pellet first: pair 0, body 0)."""
+def add_pellet_and_support(eng: Engine, mesh, pellet: Pellet, settings: ImpactSettings
+                           ) -> tuple[FreeBody, PrescribedBody | MountedBody]:
+    """Put the support (rigid, or on a compliant mount) under the relaxed specimen and the pellet
+    ``settings.gap`` above it, both in contact with the ``outer`` nodes (pellet first: pair 0,
+    body 0)."""
     outer = mesh.node_sets["outer"]
     y = eng.x[outer, 1]
     surface = FlatCylinder.from_face_area(pellet.face_area, pellet.length, pellet.fillet)
@@ -111,8 +112,12 @@ def add_pellet_and_support(eng: Engine, mesh, pellet: Pellet,
     body = FreeBody(surface, (0.0, float(y.max()) + settings.gap, 0.0), pellet.mass * share,
                     velocity=(0.0, -pellet.velocity, 0.0), gravity=(0.0, -settings.gravity, 0.0),
                     free=(False, True, False))
-    support = PrescribedBody(Plane((0.0, 1.0, 0.0)), (0.0, float(y.min()), 0.0),
-                             lambda t: np.zeros(3))
+    base = (0.0, float(y.min()), 0.0)
+    if settings.support_compliance > 0.0:  # this model's share of the whole support's mount
+        support = MountedBody(Plane((0.0, 1.0, 0.0)), base,
+                              share / settings.support_compliance, settings.support_relaxation)
+    else:
+        support = PrescribedBody(Plane((0.0, 1.0, 0.0)), base, lambda t: np.zeros(3))
     eng.bodies[:] = [body, support]
     eng.contacts[:] = [ContactPair(body, outer, settings.friction, settings.penalty_scale),
                        ContactPair(support, outer, settings.support_friction,

@@ -91,7 +91,10 @@ class ImpactSettings:
     (:data:`COMPRESSION_REFERENCES`, :data:`RATE_MEASURES`; the dataset keeps the others beside
     them); ``field_output_interval``: the step of the full field frames (stress, strain, strain
     rate, velocity; :mod:`cordsim.solver.field_frames`), a multiple of ``field_interval`` (the
-    frames are taken at field times), 0 for none."""
+    frames are taken at field times), 0 for none; ``support_compliance``: 0 for the rigid
+    support, else the support's mount compliance (m/N, of the whole specimen's support) with
+    relaxation time ``support_relaxation`` (a Kelvin-Voigt mount,
+    :class:`cordsim.solver.rigid.MountedBody`: the gap study's ``compliant_support``)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -115,6 +118,8 @@ class ImpactSettings:
     compression_reference: str = "nominal"
     rate_measure: str = "loading_mean"
     field_output_interval: float = 500e-6
+    support_compliance: float = 0.0
+    support_relaxation: float = 1e-3
 
     def __post_init__(self) -> None:
         check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -162,6 +167,10 @@ class ImpactSettings:
               ", ".join(COMPRESSION_REFERENCES))
         check("rate_measure", self.rate_measure, self.rate_measure in RATE_MEASURES,
               ", ".join(RATE_MEASURES))
+        check("support_compliance_mm_per_N", self.support_compliance * 1e3,
+              0 <= self.support_compliance < 1e-3, "[0, 1) mm/N")
+        check("support_relaxation_ms", self.support_relaxation * 1e3,
+              0 < self.support_relaxation <= 0.1, "(0, 100] ms")
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)

@@ -15,11 +15,12 @@ its half-profile in the (radial distance rho, axial coordinate s) plane: the rec
 the face, the fillet and the side, inside and outside).
 
 A *body* carries a surface's frame: :class:`PrescribedBody` moves on a given displacement history
-(the indenter at constant velocity) and :class:`FreeBody` integrates Newton's law for one rigid
-translation (the 7 g pellet) with the same leapfrog as the mesh. Contact pairs add their reaction to
-``body.pending_force`` during a cycle; ``advance(dt)`` consumes it, stores it in ``body.force`` and
-moves the body from t_n to t_{n+1}, so ``velocity`` is the half-step velocity v_{n+1/2}, the same
-convention as the mesh nodes.
+(the indenter at constant velocity), :class:`FreeBody` integrates Newton's law for one rigid
+translation (the 7 g pellet) with the same leapfrog as the mesh, and :class:`MountedBody` is a
+surface on a massless spring and dashpot in parallel (a compliant support). Contact pairs add
+their reaction to ``body.pending_force`` during a cycle; ``advance(dt)`` consumes it, stores it
+in ``body.force`` and moves the body from t_n to t_{n+1}, so ``velocity`` is the half-step
+velocity v_{n+1/2}, the same convention as the mesh nodes.
 """
 
 from __future__ import annotations
@@ -283,6 +284,49 @@ class FreeBody(_Body):
         accel = (self.pending_force / self.mass + self.gravity) * self.free
         self.velocity = self.velocity + dt_kick * accel
         self.position = self.position + dt * self.velocity
+        self.time += dt
+        self.force = self.pending_force
+        self.pending_force = np.zeros(3)
+
+
+class MountedBody(_Body):
+    """A surface on a massless Kelvin-Voigt mount along ``axis``: the contact force F (its
+    component along the axis) is balanced by the mount, F = k u + c du/dt, with stiffness
+    ``stiffness`` k (N/m) and relaxation time ``relaxation`` c / k (s). Its displacement u
+    relaxes towards F / k with time constant c / k, so a load held for long compresses it by
+    F / k and one taken off leaves it on the way back: the mount stores and returns energy
+    with a delay and dissipates some (the support of a specimen on a soft holder).
+
+    Each step is backward Euler, u_(n+1) = (u_n + dt F / c) / (1 + dt / tau), stable for any
+    step (first order: the relaxation is resolved when dt << tau). ``velocity`` is the mean
+    velocity over the step, as the leapfrog needs; ``dissipated`` the dashpot's work, J."""
+
+    def __init__(self, surface, position0, stiffness: float, relaxation: float,
+                 axis=(0.0, 1.0, 0.0)):
+        super().__init__(surface, position0)
+        self.position0 = self.position.copy()
+        self.stiffness = _positive(stiffness, "stiffness")
+        self.relaxation = _positive(relaxation, "relaxation")
+        self.axis = _unit(axis, "axis")
+        self.displacement = 0.0  # u along the axis, m
+        self.dissipated = 0.0
+
+    @property
+    def spring_energy(self) -> float:
+        """1/2 k u^2, J."""
+        return 0.5 * self.stiffness * self.displacement ** 2
+
+    def advance(self, dt: float) -> None:
+        """Move the mount to t + dt under this cycle's contact force; record the force."""
+        load = float(self.pending_force @ self.axis)
+        damping = self.stiffness * self.relaxation
+        u_new = (self.displacement + dt * load / damping) / (1.0 + dt / self.relaxation)
+        rate = (u_new - self.displacement) / dt
+        self.dissipated += damping * rate * rate * dt
+        self.displacement = u_new
+        new = self.position0 + u_new * self.axis
+        self.velocity = (new - self.position) / dt
+        self.position = new
         self.time += dt
         self.force = self.pending_force
         self.pending_force = np.zeros(3)
