@@ -30,14 +30,14 @@ def test_protocols_add_every_combination_of_the_other_cases_fewest_first():
         ("impact_I", "impact_II", "indentation_r50")]
 
 
-def test_one_pellet_separates_damage_and_the_second_pellet_separates_a_rate_extension(ems):
-    """0.6% noise (of each trajectory's peak up to the return), six draws per truth (seed 1):
-    hidden cord damage is detectable in most draws
-    and the rate extension loses to it by more than the BIC margin of 10 in every detectable
-    one. A hidden
-    rate extension is not always separable from damage on pellet I alone (measured: in 3 of
-    its 4 detectable draws), and is on pellets I and II together, which the recommendation
-    names."""
+def test_one_pellet_separates_damage_and_a_rate_extension_both_ways(ems):
+    """0.6% noise (of each trajectory's peak up to the return), six draws per truth (seed 1),
+    every trial its own specimen: hidden cord damage is detectable in most draws and the rate
+    extension loses to it by more than the BIC margin of 10 in every detectable one; a hidden
+    rate extension is detectable in only 3 of 6 (each specimen's velocity and size absorb part
+    of it; with one nuisance set per case it was 4 of 6) and is told from damage in each of
+    those on pellet I alone, so no added pellet is recommended. (The recommendation itself:
+    test_recommendation_is_the_smallest_protocol_that_separates_a_pair.)"""
     table = disc.matrix(ems, ems, settings(), disc.protocols(["impact_I", "impact_II"],
                         ["impact_I"]), noise_rel=0.006, n_draws=6, seed=1)
     t = table.set_index(["protocol", "truth", "rival"])
@@ -48,13 +48,11 @@ def test_one_pellet_separates_damage_and_the_second_pellet_separates_a_rate_exte
     assert rival["separable"].all() and (rival["separable_fraction"] == 1.0).all()
     detection = damage.xs("none", level="rival")  # the detection rate, over all six draws
     assert (detection["separable_fraction"] == detection["n_detectable"] / 6).all()
-    one, two = (t.loc[(p, "rate_extension", "cord_damage")]
-                for p in ("impact_I", "impact_I+impact_II"))
-    assert one["separable_fraction"] == 0.75 and not one["separable"]
-    assert two["separable_fraction"] == 1.0 and two["separable"]
-    rec = disc.recommend(table, ["impact_I"])
-    assert rec[["truth", "rival", "add"]].values.tolist() == [
-        ["rate_extension", "cord_damage", "impact_II"]]
+    for p in ("impact_I", "impact_I+impact_II"):
+        rate = t.loc[(p, "rate_extension", "cord_damage")]
+        assert rate["n_detectable"] == 3 and rate["separable_fraction"] == 1.0
+        assert rate["separable"]
+    assert disc.recommend(table, ["impact_I"]).empty
 
 
 def test_an_effect_hidden_by_the_noise_separates_nothing(ems):
