@@ -1,5 +1,6 @@
 # cordsim: the paper's study, every value explicit. Keys carry their unit (converted to SI once,
-# in cordsim.units). Validated against workflow/schemas/config.schema.yaml before any job starts.
+# in cordsim.config.units). Validated against workflow/schemas/config.schema.yaml before any job
+# starts.
 # Sources: data/paper/materials.csv (Table 1) and data/paper/assumptions.csv (what the paper omits).
 
 materials:
@@ -64,7 +65,7 @@ meshes:
     # the gap library's indentation refinement mesh (gap.library.refinement)
     - {case: indentation, element_size_mm: 0.7, pia_thickness_mm: 0.13, symmetry: quarter}
 
-# Single-element responses and material fits (cordsim.fitting; Table 1, Figs 4-5).
+# Single-element responses and material fits (cordsim.fitting.fit; Table 1, Figs 4-5).
 single_element:                       # the uniaxial tests of Figs 4-5 (model and virtual data)
   n_steps: 400                        # equal steps along each constant-rate ramp
   readings: [overstress, normalized]  # both QLV readings are written (docs/design.md)
@@ -143,7 +144,7 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
                                # pellet turns back: all a mesh-convergence run needs) |
                                # separation (stop just after the pellet leaves the cord)
 
-# The impact studies (cordsim.studies, workflow/rules/studies.smk).
+# The impact studies (cordsim.studies.impact, workflow/rules/studies.smk).
 studies:                       # the impact studies, every pellet of impact.pellets, in
                                # the default QLV reading (materials.cord.viscoelastic.reading)
   mesh_convergence:            # paper: Richardson extrapolation over 0.8 / 0.4 / 0.2 mm

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from cordsim.config import ConfigError, validate_config
+from cordsim.config.validate import ConfigError, validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -101,7 +101,7 @@ def test_a_nested_value_given_with_snakemake_config_says_to_use_an_overlay(confi
 def test_nested_command_line_values_get_their_yaml_types(config):
     """Snakemake hands ``--config 'impact={velocity_m_s: 4.2, formulation: full}'`` over as
     strings: typed, they validate, and the rest of the section is kept."""
-    from cordsim.config import type_command_line_values
+    from cordsim.config.validate import type_command_line_values
     cfg = copy.deepcopy(config)
     cfg["impact"].update(velocity_m_s="4.2", formulation="full")
     type_command_line_values(cfg, {"impact": {"velocity_m_s": "4.2", "formulation": "full"},
@@ -196,7 +196,7 @@ def test_non_finite_number_is_rejected_once_with_its_range(config, path, value, 
 def test_an_error_line_names_the_file_that_sets_its_key(tmp_path):
     """The last source in merge order that holds the key names it; a list is replaced whole,
     so the file holding the list sets its items; --config values come last."""
-    from cordsim.config import ConfigError, locate, origin
+    from cordsim.config.validate import ConfigError, locate, origin
     base = {"impact": {"velocity_m_s": 4.5, "pellets": [{"name": "I"}, {"name": "II"}]},
             "materials": {"cord": {"mu_Pa": 209.0}}}
     overlay = {"impact": {"velocity_m_s": float("nan"), "pellets": [{"name": "I"}]}}

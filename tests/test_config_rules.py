@@ -1,4 +1,4 @@
-"""Cross-field configuration rules (cordsim.config_rules): the paper's and the smoke configs keep
+"""Cross-field configuration rules (cordsim.config.rules): the paper's and the smoke configs keep
 them, and each broken rule stops with one line that starts with its key path."""
 
 import copy
@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from cordsim.config import ConfigError
-from cordsim.config_rules import check_consistency
+from cordsim.config.validate import ConfigError
+from cordsim.config.rules import check_consistency
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -95,7 +95,7 @@ def test_broken_rule_is_one_line_with_its_key_path(paper, edit, expected):
 
 def test_finest_study_mesh_is_well_within_the_element_guard(paper):
     """The guard is no constraint on the study: its finest mesh is a tenth of it."""
-    from cordsim.config_rules import MAX_ELEMENTS
+    from cordsim.config.rules import MAX_ELEMENTS
     from cordsim.mesh import MeshSpec
 
     finest = MeshSpec("impact", 7e-3, 5e-3, 0.13e-3, 0.14, 0.2e-3, "quarter")

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cordsim import experimental as ex
+from cordsim.data import experimental as ex
 
 
 @pytest.fixture

@@ -7,8 +7,10 @@ import xarray as xr
 import pytest
 from scipy.integrate import quad
 
-from cordsim import experimental, fitting as f
-from cordsim.virtual import virtual_curves
+from cordsim.data import experimental
+
+from cordsim.fitting import fit as f
+from cordsim.fitting.virtual_curves import virtual_curves
 
 PRONY = [{"G": 0.033, "beta_per_s": 2.0}, {"G": 0.296, "beta_per_s": 13.0},
          {"G": 0.406, "beta_per_s": 406.0}]
@@ -231,7 +233,7 @@ def test_assumed_cord_strain_range_matches_the_papers_fit_statistics():
     # Eq. 6: data std = RMSE / sqrt(1 - R^2). With the reported mean RMSE (1.01 kPa) and R^2 in
     # [0.976, 0.994] the curves' own spread is 6.5-13 kPa; the Table 1 model sampled uniformly
     # over the assumed range must spread as much (else the R^2 could not have been reported).
-    from cordsim import paper
+    from cordsim.data import paper
 
     a = paper.load_table("assumptions").set_index("quantity")["value"]
     final = -float(a["cord_compression_final_strain"])
@@ -258,7 +260,7 @@ def _config():
 
 
 def test_config_matches_the_recorded_assumptions():
-    from cordsim import paper
+    from cordsim.data import paper
 
     cfg, _ = _config()
     a = paper.load_table("assumptions").set_index("quantity")["value"]
@@ -279,7 +281,7 @@ def test_config_matches_the_recorded_assumptions():
     (("fitting", "cord", "typo"), 1, r"fitting.cord.typo: unknown key"),
 ])
 def test_bad_fitting_values_are_named(path, value, message):
-    from cordsim.config import ConfigError, validate_config
+    from cordsim.config.validate import ConfigError, validate_config
 
     cfg, schema = _config()
     section = cfg
@@ -292,7 +294,7 @@ def test_bad_fitting_values_are_named(path, value, message):
 
 @pytest.mark.parametrize("source", ["virtual", "jannesar_0.32.csv"])
 def test_figures_say_when_data_are_virtual(source):
-    from cordsim.plots.materials import fig4, fig5
+    from cordsim.reporting.plots.materials import fig4, fig5
 
     sweep = f.rate_sweep(f.incompressible_response, CORD, [0.32], -0.4, 20)
     s = np.linspace(-0.02, -0.4, 10)

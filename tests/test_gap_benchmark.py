@@ -180,7 +180,7 @@ def test_the_plan_holds_every_model_at_every_level_and_as_many_nulls():
 def test_a_measured_velocity_travels_with_its_trial_file(tmp_path):
     """write_impact_trial's velocity column is read back as the trial's velocity (m/s), and a
     file without it gives None; the schema checks its range like every column's."""
-    from cordsim.experimental import ExperimentalDataError
+    from cordsim.data.experimental import ExperimentalDataError
     from cordsim.gap.trials import read_experiment, write_impact_trial
 
     t = np.arange(0.0, 4e-3, 1 / 4500)

@@ -18,7 +18,8 @@ from cordsim.materials import build
 from cordsim.materials.uniaxial import uniaxial_response
 from cordsim.mesh import MeshSpec
 from cordsim.mesh import build as build_mesh
-from cordsim import impact_plan, impact_validation
+from cordsim.plan import impact as impact_plan
+from cordsim.validation import impact as impact_validation
 from cordsim.scenarios import impact, impact_metrics, impact_model, metrics
 from cordsim.scenarios.common import build_parts
 from cordsim.scenarios.impact_settings import (ImpactSettings, Pellet, pellet_from_config,

@@ -18,9 +18,9 @@ import pytest
 import xarray as xr
 
 from cordsim.analysis import cora
-from cordsim.experimental import NEEDS_IMPACT_TRIALS
-from cordsim.paper import load_table
-from cordsim.impact_validation import compare, reproduction_rows
+from cordsim.data.experimental import NEEDS_IMPACT_TRIALS
+from cordsim.data.paper import load_table
+from cordsim.validation.impact import compare, reproduction_rows
 
 DT = 1.0 / 4500.0
 T1, T2 = 10.5 * DT, 25.5 * DT  # end of loading, end of rebound (half-way between samples)

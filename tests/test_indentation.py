@@ -12,9 +12,9 @@ import pytest
 import xarray as xr
 import yaml
 
-from cordsim.config import ConfigError, validate_config
+from cordsim.config.validate import ConfigError, validate_config
 from cordsim.mesh import MeshSpec, build
-from cordsim.plots.indentation import NO_DATA_NOTE, fig6
+from cordsim.reporting.plots.indentation import NO_DATA_NOTE, fig6
 from cordsim.scenarios.common import y_extent
 from cordsim.scenarios.indentation import (FORCE_WINDOW, IndentationSetup, apply_preload,
                                            build_model, convergence_table, excess_variation,

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from cordsim import paper
+from cordsim.data import paper
 
 @pytest.mark.parametrize("name", sorted(paper.COLUMNS))
 def test_tables_load_with_exact_columns(name):

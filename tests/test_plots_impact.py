@@ -1,5 +1,6 @@
-"""Figs 8 and 9 (cordsim.plots.impact) and the model stamp (cordsim.plots.common) on synthetic
-runs: half-sine pellet trajectories whose phases and maxima are known."""
+"""Figs 8 and 9 (cordsim.reporting.plots.impact) and the model stamp
+(cordsim.reporting.plots.common) on synthetic runs: half-sine pellet trajectories whose phases
+and maxima are known."""
 
 from __future__ import annotations
 
@@ -11,9 +12,9 @@ import xarray as xr
 
 from cordsim.analysis import average_trials
 from cordsim.analysis.phases import PHASES
-from cordsim.paper import reported_value
-from cordsim.plots import impact as plots
-from cordsim.plots.common import model_stamp, paper_element_count
+from cordsim.data.paper import reported_value
+from cordsim.reporting.plots import impact as plots
+from cordsim.reporting.plots.common import model_stamp, paper_element_count
 from cordsim.scenarios.impact_metrics import phases
 from cordsim.scenarios.impact_settings import PAPER_PELLETS
 

@@ -14,8 +14,8 @@ from matplotlib.text import Text
 from cordsim.io import save_figure
 from cordsim.mesh import MeshSpec, build, load, save
 from cordsim.mesh.ellipse import area, offset_layer_area
-from cordsim.plots.setup import (face_parts, fig1, fig2, mirror_images, pellet_diameter,
-                                 section_faces)
+from cordsim.reporting.plots.setup import (face_parts, fig1, fig2, mirror_images, pellet_diameter,
+                                           section_faces)
 
 A, B, T = 4.5e-3, 3.15e-3, 0.13e-3
 AREAS = [314e-6, 157e-6, 78.5e-6]

@@ -19,11 +19,12 @@ import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
 from cordsim.io import save_figure, write_csv  # noqa: E402
-from cordsim.paper import load_table  # noqa: E402
-from cordsim.plots.captions import FIGURES  # noqa: E402
-from cordsim.report import (VIRTUAL_BADGE, Banner, git_commit, read_benchmark,  # noqa: E402
-                            render, stage_costs)
-from cordsim.reproduction import COLUMNS, JUDGED_COLUMNS, complete, row, table  # noqa: E402
+from cordsim.data.paper import load_table  # noqa: E402
+from cordsim.reporting.plots.captions import FIGURES  # noqa: E402
+from cordsim.reporting.report import (VIRTUAL_BADGE, Banner, git_commit,  # noqa: E402
+                                      read_benchmark, render, stage_costs)
+from cordsim.reporting.reproduction import (COLUMNS, JUDGED_COLUMNS, complete,  # noqa: E402
+                                            row, table)
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -265,7 +266,7 @@ def test_report_open_questions_name_recorded_assumptions():
 
     import yaml
 
-    from cordsim import paper
+    from cordsim.data import paper
 
     root = Path(__file__).resolve().parents[1]
     figs = yaml.safe_load((root / "config" / "config.yaml").read_text())["figures"]

@@ -1,4 +1,4 @@
-"""The start-of-run estimate (cordsim.run_estimate): each measured row costs the runs it is
+"""The start-of-run estimate (cordsim.plan.estimate): each measured row costs the runs it is
 written for, the total is the jobs' thread time over the cores, and the table names real rules."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from cordsim.run_estimate import SMALL_JOB_S, job_cost, load_costs, summary
+from cordsim.plan.estimate import SMALL_JOB_S, job_cost, load_costs, summary
 
 ROOT = Path(__file__).resolve().parents[1]
 COSTS = load_costs(ROOT / "workflow" / "job_costs.csv")

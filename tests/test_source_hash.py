@@ -62,6 +62,6 @@ def test_a_syntax_error_names_the_file(package):
 
 
 def test_a_figure_rule_hashes_its_module_and_the_plotting_helpers_it_imports():
-    from cordsim.plots import sources
-    assert sources("impact") == ("plots/impact.py", "plots/common.py")
-    assert sources("setup") == ("plots/setup.py",)
+    from cordsim.reporting.plots import sources
+    assert sources("impact") == ("reporting/plots/impact.py", "reporting/plots/common.py")
+    assert sources("setup") == ("reporting/plots/setup.py",)

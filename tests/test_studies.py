@@ -14,10 +14,10 @@ import yaml
 from cordsim.analysis import average_trials
 from cordsim.analysis.phases import PHASES
 from cordsim.mesh.spec import catalogue
-from cordsim.paper import load_table, reported_value
-from cordsim.plots import studies as plots
-from cordsim.impact_plan import plan as impact_plan
-from cordsim.studies import (
+from cordsim.data.paper import load_table, reported_value
+from cordsim.reporting.plots import studies as plots
+from cordsim.plan.impact import plan as impact_plan
+from cordsim.studies.impact import (
     impact_run_resources,
     plan,
     pia_area_rows,

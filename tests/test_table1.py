@@ -1,11 +1,12 @@
-"""Table 1 beside the fits and the material rows of the reproduction table (cordsim.table1)."""
+"""Table 1 beside the fits and the material rows of the reproduction table
+(cordsim.fitting.table1)."""
 
 from __future__ import annotations
 
 import pandas as pd
 import pytest
 
-from cordsim.table1 import comparison_table, reproduction_rows
+from cordsim.fitting.table1 import comparison_table, reproduction_rows
 
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0}
 

@@ -27,7 +27,7 @@ def dry_run(*args):
      "gap.diagnosis.calibration[0] = 'impact_III': not a case gap.cases runs"),
 ])
 def test_dry_run_stops_before_any_job(tmp_path, overlay, expected):
-    """The schema check and the cross-field rules (cordsim.config_rules) both run: no DAG."""
+    """The schema check and the cross-field rules (cordsim.config.rules) both run: no DAG."""
     (tmp_path / "bad.yaml").write_text(overlay + "\n")
     rc, text = dry_run("--configfile", str(tmp_path / "bad.yaml"))
     assert rc != 0 and expected in text and "Building DAG" not in text

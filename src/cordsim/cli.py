@@ -33,9 +33,9 @@ from typing import Any
 
 import yaml
 
-from cordsim.config import yaml_syntax_error
+from cordsim.config.validate import yaml_syntax_error
 from cordsim.solver.errors import SimulationError
-from cordsim.units import si_mapping
+from cordsim.config.units import si_mapping
 
 _REQUIRED = ("mesh", "parts", "run", "output")
 _TOP_KEYS = {*_REQUIRED, "bcs"}
@@ -228,7 +228,7 @@ def _add_check_data(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_check_data(args: argparse.Namespace) -> int:
-    from cordsim.experimental import check_folder
+    from cordsim.data.experimental import check_folder
     if not Path(args.folder).is_dir():
         raise ValueError(f"DIR = {args.folder!r}: not a directory")
     results = check_folder(args.folder)
@@ -247,8 +247,8 @@ def _add_check_config(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_check_config(args: argparse.Namespace) -> int:
-    from cordsim.config import ConfigError, locate, validate_config
-    from cordsim.config_rules import check_consistency
+    from cordsim.config.validate import ConfigError, locate, validate_config
+    from cordsim.config.rules import check_consistency
     from cordsim.gap import pipeline
     files = [pipeline.REPO / "config" / "config.yaml", *args.files]
     cfg = pipeline.load_config(files)
@@ -271,9 +271,9 @@ def _add_export_k(p: argparse.ArgumentParser) -> None:
 
 def _cmd_export_k(args: argparse.Namespace) -> int:
     from cordsim.gap import pipeline
-    from cordsim.impact_plan import plan
+    from cordsim.plan.impact import plan
     from cordsim.mesh import load
-    from cordsim.paper import load_table
+    from cordsim.data.paper import load_table
     from cordsim.scenarios.deck import ImpactCase, write_deck
     cfg = pipeline.load_config(args.config)
     reading = cfg["materials"]["cord"]["viscoelastic"]["reading"]
@@ -398,7 +398,7 @@ COMMANDS: dict[str, Command] = {
         "Merge the overlay files over config/config.yaml and check the result as the workflow\n"
         "does before its first job: the YAML syntax (file, line and column: Snakemake's own\n"
         "message names neither), every key against workflow/schemas/config.schema.yaml, and\n"
-        "the cross-field rules (cordsim.config_rules). One line per problem; exit status 2.",
+        "the cross-field rules (cordsim.config.rules). One line per problem; exit status 2.",
         "cordsim check-config config/paper.yaml",
         _add_check_config, _cmd_check_config),
     "virtual-experiment": Command(

@@ -156,20 +156,21 @@ def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, chang
                      "scenarios/impact_model.py", "scenarios/impact_metrics.py")],
     # the impact plan: no job (the runs get what it plans as params; the runs table follows its
     # script, like every analysis rule)
-    ("impact_plan.py", "code", {}),
+    ("plan/impact.py", "code", {}),
     # a diagnosis module: no job (analysis rules follow their scripts; docs/gap.md)
     ("gap/where.py", "code", {}),
     # a plotting module: exactly the figures it draws, and the report that shows them
-    ("plots/impact.py", "code", {"impact_figure": 5, "report": 1, "all": 1}),
-    ("plots/studies.py", "code", {"study_figure": 3, "report": 1, "all": 1}),
+    ("reporting/plots/impact.py", "code", {"impact_figure": 5, "report": 1, "all": 1}),
+    ("reporting/plots/studies.py", "code", {"study_figure": 3, "report": 1, "all": 1}),
     # the plotting modules' shared helpers: the figures of both
-    ("plots/common.py", "code", {"impact_figure": 5, "study_figure": 3, "report": 1, "all": 1}),
+    ("reporting/plots/common.py", "code",
+     {"impact_figure": 5, "study_figure": 3, "report": 1, "all": 1}),
     # the compiled code: the warm-up and every simulation
     ("solver/hex8.py", "code", None),
     # a comment or a docstring changes no result: no job, in a simulation's code or a figure's
     ("analysis/_checks.py", "comment", {}),
     ("solver/hex8.py", "docstring", {}),
-    ("plots/impact.py", "comment", {}),
+    ("reporting/plots/impact.py", "comment", {}),
 ])
 def test_a_source_edit_reruns_the_simulations_that_read_it(smoke_dir, tmp_path, module, edit,
                                                             expected):

@@ -2,9 +2,9 @@
 
 from cordsim import JIT_SOURCES, source_hash
 from cordsim.gap.jobs import SIMULATION_SOURCES as GAP_SIMULATION_SOURCES
-from cordsim.config import ConfigError, locate, type_command_line_values, validate_config
-from cordsim.config_rules import check_consistency
-from cordsim.plots import sources as plot_sources
+from cordsim.config.validate import ConfigError, locate, type_command_line_values, validate_config
+from cordsim.config.rules import check_consistency
+from cordsim.reporting.plots import sources as plot_sources
 
 # Fail before any job starts, with one line per offending key (key, value, allowed range), then
 # one per broken cross-field rule (sums, orders, references to pellets, cases and meshes); the
@@ -34,8 +34,8 @@ NUMBA_WARMUP = "results/.warmup/numba.done"
 # edit that reran it would rerun them all.
 _SOLVER = JIT_SOURCES  # the solver and the material laws
 _SCENARIO = (*_SOLVER, "scenarios/common.py")
-MATERIAL_HASH = source_hash(*_SOLVER, "fitting.py")
-# the impact case's modules (settings, model, run, its metrics; not cordsim.impact_plan: the plan
+MATERIAL_HASH = source_hash(*_SOLVER, "fitting/fit.py")
+# the impact case's modules (settings, model, run, its metrics; not cordsim.plan.impact: the plan
 # reaches the runs as their params)
 IMPACT_HASH = source_hash(*_SCENARIO, "scenarios/impact.py", "scenarios/impact_settings.py",
                           "scenarios/impact_model.py", "scenarios/impact_metrics.py",
@@ -47,7 +47,7 @@ INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
 GAP_HASH = source_hash(*GAP_SIMULATION_SOURCES)
 JIT_HASH = source_hash(*JIT_SOURCES)
 # a figure rule's param: the hash of the plotting module that draws it and the plotting modules
-# it imports (cordsim.plots.sources), so an edit there redraws exactly its figures (and no
+# it imports (cordsim.reporting.plots.sources), so an edit there redraws exactly its figures (and no
 # simulation)
 PLOT_HASH = {name: source_hash(*plot_sources(name))
              for name in ("setup", "materials", "indentation", "impact", "studies")}
@@ -55,7 +55,8 @@ PLOT_HASH = {name: source_hash(*plot_sources(name))
 # Numba's on-disk cache: importing cordsim points it at .numba_cache/<JIT_HASH>.
 
 STAGE_TARGETS = []
-# each stage appends its results/tables/reproduction/<stage>.csv (rows: cordsim.reproduction.row)
+# each stage appends its results/tables/reproduction/<stage>.csv (rows:
+# cordsim.reporting.reproduction.row)
 REPRODUCTION_PARTS = []
 
 

@@ -5,7 +5,7 @@
 
 import os
 
-from cordsim.experimental import find_files
+from cordsim.data.experimental import find_files
 
 FIGS = config["figures"]
 # The set-up figures draw the study's own meshes and rigid bodies: their values come from the

@@ -8,7 +8,7 @@
 import os
 import re
 
-from cordsim.experimental import find_files
+from cordsim.data.experimental import find_files
 from cordsim.gap.confirm import ROLES as GAP_CONFIRM_ROLES
 from cordsim.gap.fit import model_names
 from cordsim.gap.jobs import impact_section, job_params

@@ -1,5 +1,5 @@
 # Impact stage: the Persson et al. (2009) pellet impacts. Every run (pellets x both QLV
-# readings on the study mesh) is named by cordsim.impact_plan.plan as <pellet>_<reading>;
+# readings on the study mesh) is named by cordsim.plan.impact.plan as <pellet>_<reading>;
 # each starts from a relaxed pre-stretched state that every run of the same mesh, materials and
 # relaxation settings shares (rule impact_relax); then the runs table (results, cost), the QLV
 # reading comparison, Figs 7-9, 12, 13, this case's reproduction rows (from the default reading,
@@ -8,10 +8,10 @@
 
 import os
 
-from cordsim.experimental import find_files
-from cordsim.paper import load_table
-from cordsim.impact_plan import plan, relax_group, relax_groups
-from cordsim.studies import impact_run_resources
+from cordsim.data.experimental import find_files
+from cordsim.data.paper import load_table
+from cordsim.plan.impact import plan, relax_group, relax_groups
+from cordsim.studies.impact import impact_run_resources
 
 IMP = config["impact"]
 IMP_PLAN = plan(IMP, config["materials"], load_table("velocities"))

@@ -6,7 +6,7 @@
 import os
 import re
 
-from cordsim.experimental import find_files
+from cordsim.data.experimental import find_files
 from cordsim.scenarios.indentation import plan
 
 IND = config["indentation"]

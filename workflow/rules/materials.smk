@@ -4,7 +4,7 @@
 
 import os
 
-from cordsim.experimental import find_files
+from cordsim.data.experimental import find_files
 
 SE = config["single_element"]
 FIT = config["fitting"]

@@ -2,10 +2,10 @@
 # sensitivity (Fig. 11) and pia thickness / material (Fig. 10) on the impact case, the trajectory
 # phases and trial average (Fig. 3), and the studies' reproduction rows. Include after
 # impact.smk: every simulation is a run of rule impact_run, added to IMP_RUNS here
-# (cordsim.studies.plan; a variant identical to a validation run is that run).
+# (cordsim.studies.impact.plan; a variant identical to a validation run is that run).
 
-from cordsim.paper import load_table
-from cordsim.studies import plan as study_plan
+from cordsim.data.paper import load_table
+from cordsim.studies.impact import plan as study_plan
 
 STUDY_CFG = config["studies"]
 STUDY_READING = config["materials"]["cord"]["viscoelastic"]["reading"]

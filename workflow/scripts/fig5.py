@@ -3,10 +3,10 @@
 import json
 from pathlib import Path
 
-from cordsim.experimental import read_curve
-from cordsim.fitting import Curve
+from cordsim.data.experimental import read_curve
+from cordsim.fitting.fit import Curve
 from cordsim.io import read_netcdf, save_figure, script_logging
-from cordsim.plots.materials import fig5
+from cordsim.reporting.plots.materials import fig5
 
 log = script_logging(snakemake.log[0])
 root = Path(snakemake.input.schema).parents[1]  # data/experimental

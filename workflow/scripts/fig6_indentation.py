@@ -2,10 +2,10 @@
 
 from pathlib import Path
 
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, save_figure, script_logging
-from cordsim.paper import reported_value
-from cordsim.plots.indentation import fig6
+from cordsim.data.paper import reported_value
+from cordsim.reporting.plots.indentation import fig6
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

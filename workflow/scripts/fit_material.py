@@ -5,10 +5,10 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from cordsim import fitting
-from cordsim.experimental import read_curve
+from cordsim.fitting import fit as fitting
+from cordsim.data.experimental import read_curve
 from cordsim.io import script_logging, write_json, write_netcdf
-from cordsim.units import si_mapping, to_si
+from cordsim.config.units import si_mapping, to_si
 
 log = script_logging(snakemake.log[0])
 root = Path(snakemake.input.schema).parents[1]  # data/experimental

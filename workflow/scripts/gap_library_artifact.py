@@ -2,7 +2,7 @@
 
 from cordsim.gap import shipped
 from cordsim.io import script_logging
-from cordsim.report import git_commit
+from cordsim.reporting.report import git_commit
 
 log = script_logging(snakemake.log[0])
 manifest = shipped.write(snakemake.input, snakemake.output[0], snakemake.config,

@@ -6,7 +6,7 @@ import json
 
 from cordsim.gap import shipped
 from cordsim.io import script_logging
-from cordsim.report import git_commit
+from cordsim.reporting.report import git_commit
 
 log = script_logging(snakemake.log[0])
 manifest = shipped.reverify(snakemake.params.library, snakemake.input, snakemake.config,

@@ -1,9 +1,9 @@
 """One impact figure (fig7, fig8, fig9, fig12 or fig13) from the default-reading runs."""
 
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, save_figure, script_logging
-from cordsim.paper import reported_value
-from cordsim.plots import impact as plots
+from cordsim.data.paper import reported_value
+from cordsim.reporting.plots import impact as plots
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

@@ -4,8 +4,8 @@ results/tables/qlv_reading.csv (the reading with the smaller mean |rel_diff| rep
 import pandas as pd
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.paper import reported_value
-from cordsim.impact_validation import reading_comparison
+from cordsim.data.paper import reported_value
+from cordsim.validation.impact import reading_comparison
 
 log = script_logging(snakemake.log[0])
 runs = {run: read_netcdf(path) for run, path in zip(snakemake.params.runs, snakemake.input.runs)}

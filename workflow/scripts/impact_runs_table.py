@@ -3,7 +3,7 @@
 import pandas as pd
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.impact_plan import summary_row
+from cordsim.plan.impact import summary_row
 
 log = script_logging(snakemake.log[0])
 rows = [summary_row(run, read_netcdf(path))

@@ -2,10 +2,10 @@
 
 from pathlib import Path
 
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.paper import reported_value
-from cordsim.reproduction import table
+from cordsim.data.paper import reported_value
+from cordsim.reporting.reproduction import table
 from cordsim.scenarios.indentation import reproduction_rows
 
 log = script_logging(snakemake.log[0])

@@ -3,7 +3,7 @@
 import pandas as pd
 
 from cordsim.io import atomic_path, script_logging
-from cordsim.report import Banner, render
+from cordsim.reporting.report import Banner, render
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

@@ -2,8 +2,8 @@
 for every reported number no stage wrote (saying why), each row judged against its tolerance."""
 
 from cordsim.io import script_logging, write_csv
-from cordsim.paper import load_table
-from cordsim.reproduction import combine, complete, judge
+from cordsim.data.paper import load_table
+from cordsim.reporting.reproduction import combine, complete, judge
 
 log = script_logging(snakemake.log[0])
 df = judge(complete(combine(snakemake.input.parts), load_table("reported")),

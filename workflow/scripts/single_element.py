@@ -2,7 +2,7 @@
 
 import numba
 
-from cordsim.fitting import rate_sweep, single_element_response
+from cordsim.fitting.fit import rate_sweep, single_element_response
 from cordsim.io import script_logging, write_netcdf
 
 log = script_logging(snakemake.log[0])

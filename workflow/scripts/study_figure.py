@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, save_figure, script_logging
-from cordsim.plots import studies as plots
+from cordsim.reporting.plots import studies as plots
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

@@ -2,10 +2,10 @@
 
 import pandas as pd
 
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.io import script_logging, write_csv
-from cordsim.reproduction import table
-from cordsim.studies import reproduction_rows
+from cordsim.reporting.reproduction import table
+from cordsim.studies.impact import reproduction_rows
 
 log = script_logging(snakemake.log[0])
 inp = snakemake.input

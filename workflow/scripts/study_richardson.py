@@ -3,8 +3,8 @@
 from pathlib import Path
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.paper import reported_value
-from cordsim.studies import richardson_rows
+from cordsim.data.paper import reported_value
+from cordsim.studies.impact import richardson_rows
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

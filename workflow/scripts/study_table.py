@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.studies import study_table
+from cordsim.studies.impact import study_table
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

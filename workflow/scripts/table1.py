@@ -3,7 +3,7 @@
 import json
 from pathlib import Path
 
-from cordsim.table1 import comparison_table
+from cordsim.fitting.table1 import comparison_table
 from cordsim.io import script_logging, write_csv
 
 log = script_logging(snakemake.log[0])

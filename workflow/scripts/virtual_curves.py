@@ -2,9 +2,9 @@
 
 import numba
 
-from cordsim.fitting import single_element_response
+from cordsim.fitting.fit import single_element_response
 from cordsim.io import script_logging, write_csv
-from cordsim.virtual import virtual_curves
+from cordsim.fitting.virtual_curves import virtual_curves
 
 log = script_logging(snakemake.log[0])
 numba.set_num_threads(snakemake.threads)

@@ -82,7 +82,7 @@ set-resources:
   indentation_reproduction: {mem_mb: 1000, runtime: 5}
   fig6: {mem_mb: 2000, runtime: 10}
   # impact_relax's and impact_run's mem_mb and runtime come from the rule, per mesh
-  # (cordsim.studies.impact_run_resources: 0.8 mm 1.1 GB / 60 min; 0.4 mm 2 GB / 16 h;
+  # (cordsim.studies.impact.impact_run_resources: 0.8 mm 1.1 GB / 60 min; 0.4 mm 2 GB / 16 h;
   # 0.2 mm 8.7 GB / 256 h, generous for runs to the deformation peak): a value here would give
   # every mesh the same limit
   impact_fields: {mem_mb: 4000, runtime: 30}       # smoke: 12 s, 186 MB; frames ~41 MB per run

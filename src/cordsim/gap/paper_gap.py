@@ -29,7 +29,7 @@ from cordsim.gap.emulator import Emulator
 from cordsim.gap.fit import Predictor, discretisation_key, model_for
 from cordsim.gap.library import CHANNELS
 from cordsim.gap.space import BASELINE
-from cordsim.paper import reported_value
+from cordsim.data.paper import reported_value
 
 
 def targets(directory: str | Path | None = None) -> dict[str, float]:

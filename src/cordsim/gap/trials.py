@@ -1,13 +1,13 @@
 """Experimental trials for the diagnosis, in the ``data/experimental/`` schema, and their phases.
 
-An experiment directory holds ``impact/*.csv`` (one pellet trial per file: ``pellet, trial,
-time_ms, displacement_mm[, source]``) and ``indentation/*.csv`` (one rate per file:
-``compression_rate_per_s, transverse_compression, force_N[, force_sd_N, source]``), each read and
-validated by :func:`cordsim.experimental.read_curve` (the repository's schema; errors name file,
-column, row and value). Nothing else in the directory is read. :func:`phase_masks` splits a trial
-into the phases the gap is reported by: the impact's loading / rebound / unloading (the paper's
-method, :func:`cordsim.analysis.split_phases`, on the trial itself) and the indentation below /
-above a compression.
+An experiment directory holds ``impact/*.csv`` (one pellet trial per file: ``pellet, trial, time_ms,
+displacement_mm[, source]``) and ``indentation/*.csv`` (one rate per file: ``compression_rate_per_s,
+transverse_compression, force_N[, force_sd_N, source]``), each read and validated by
+:func:`cordsim.data.experimental.read_curve` (the repository's schema; errors name file, column, row
+and value). Nothing else in the directory is read. :func:`phase_masks` splits a trial into the
+phases the gap is reported by: the impact's loading / rebound / unloading (the paper's method,
+:func:`cordsim.analysis.split_phases`, on the trial itself) and the indentation below / above a
+compression.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from cordsim.analysis import split_phases
-from cordsim.experimental import read_curve
+from cordsim.data.experimental import read_curve
 from cordsim.gap.library import Case
 from cordsim.io import listed, write_csv
 

@@ -60,7 +60,7 @@ class ImpactCase:
     @classmethod
     def from_config(cls, section: Mapping[str, Any], pellet: str) -> ImpactCase:
         """The case of pellet ``pellet`` from an ``impact:`` section; a validation run's own
-        section (:func:`cordsim.impact_plan.plan`) carries that pellet's speed."""
+        section (:func:`cordsim.plan.impact.plan`) carries that pellet's speed."""
         return cls(pellet_from_config(section, pellet), settings_from_config(section))
 
 

@@ -22,8 +22,8 @@ The case by job, each module testable on its own:
   and :func:`split_frames` (the frames apart, as the workflow writes them).
 
 The workflow's side (which runs, their relaxed states, the runs table) is
-:mod:`cordsim.impact_plan`; the comparisons with the paper and the experiment are
-:mod:`cordsim.impact_validation`.
+:mod:`cordsim.plan.impact`; the comparisons with the paper and the experiment are
+:mod:`cordsim.validation.impact`.
 
 Quarter models are the default (x >= 0, z >= 0, pellet axis on x = z = 0); half and full
 models run unchanged, with the pellet mass scaled by the share of the specimen the mesh holds.

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from cordsim.units import si_mapping, split_unit
+from cordsim.config.units import si_mapping, split_unit
 
 #: the paper's pellets and their face areas, m^2
 PAPER_PELLETS = {"I": 314e-6, "II": 157e-6, "III": 78.5e-6}
@@ -208,7 +208,7 @@ def pellet_from_config(section: Mapping[str, Any], name: str) -> Pellet:
 def pellet_velocities(section: Mapping[str, Any], velocities: pd.DataFrame) -> dict[str, float]:
     """Pellet name -> impact speed (m/s) for the ``impact:`` section's pellets, by its
     ``velocity_source`` (:data:`VELOCITY_SOURCES`; ``reported`` when absent); ``velocities``: the
-    paper's Fig. 11 table (``cordsim.paper.load_table("velocities")``)."""
+    paper's Fig. 11 table (``cordsim.data.paper.load_table("velocities")``)."""
     source = section.get("velocity_source", "reported")
     check("velocity_source", source, source in VELOCITY_SOURCES, ", ".join(VELOCITY_SOURCES))
     names = [p["name"] for p in section["pellets"]]

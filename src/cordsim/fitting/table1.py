@@ -1,4 +1,4 @@
-"""Table 1 of the paper beside the fits (:mod:`cordsim.fitting`): ``results/tables/table1.csv``
+"""Table 1 of the paper beside the fits (:mod:`cordsim.fitting.fit`): ``results/tables/table1.csv``
 (:func:`comparison_table`: each fitted parameter and each curve's fit quality, the paper's value
 beside ours) and the material rows of ``results/tables/reproduction.csv``
 (:func:`reproduction_rows`), as the other stages' modules write theirs."""
@@ -12,9 +12,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from cordsim import paper
-from cordsim.fitting import TIGHT_TOLERANCE, spec_parameters
-from cordsim.reproduction import row
+from cordsim.data import paper
+from cordsim.fitting.fit import TIGHT_TOLERANCE, spec_parameters
+from cordsim.reporting.reproduction import row
 
 #: unit of each fitted parameter in the Table 1 comparison
 PARAMETER_UNITS = {"mu": "Pa", "alpha": "1", "G": "1", "beta": "1/s"}

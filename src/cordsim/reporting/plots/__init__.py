@@ -17,5 +17,6 @@ def sources(name: str) -> tuple[str, ...]:
     tree = ast.parse((_HERE / f"{name}.py").read_text())
     shared = {node.module.rsplit(".", 1)[1] for node in ast.walk(tree)
               if isinstance(node, ast.ImportFrom)
-              and (node.module or "").startswith("cordsim.plots.")}
-    return (f"plots/{name}.py", *sorted(f"plots/{m}.py" for m in shared - {name}))
+              and (node.module or "").startswith("cordsim.reporting.plots.")}
+    return (f"reporting/plots/{name}.py",
+            *sorted(f"reporting/plots/{m}.py" for m in shared - {name}))

@@ -60,9 +60,10 @@ QUOTED_PREFIXES = ("literature_", "experimental_")
 
 def complete(df: pd.DataFrame, reported: pd.DataFrame) -> pd.DataFrame:
     """``df`` plus one row per (quantity, case, unit) of ``reported`` (data/paper/reported.csv,
-    ``cordsim.paper.load_table("reported")``) that no stage wrote: the paper's value as printed,
-    no project value, and why (a number the paper quotes from the literature or the experiment,
-    or one no stage computes in this configuration: a pellet or rate it does not run)."""
+    ``cordsim.data.paper.load_table("reported")``) that no stage wrote: the paper's value as
+    printed, no project value, and why (a number the paper quotes from the literature or the
+    experiment, or one no stage computes in this configuration: a pellet or rate it does not
+    run)."""
     have = set(zip(df["quantity"], df["case"], df["unit"]))
     rows = []
     for r in reported.itertuples():
@@ -79,7 +80,7 @@ def judge(df: pd.DataFrame, tolerances: pd.DataFrame) -> pd.DataFrame:
     """``df`` with :data:`JUDGED_COLUMNS`: each row's ``tolerance`` in its own unit and ``within``
     (``true`` / ``false``; empty without a project value or a tolerance).
 
-    ``tolerances`` (``cordsim.paper.load_table("tolerances")``) holds one rule per quantity and
+    ``tolerances`` (``cordsim.data.paper.load_table("tolerances")``) holds one rule per quantity and
     case (``*``: every case; an exact case wins) with a ``comparison``: ``abs`` -- within when
     |project - paper| <= tolerance; ``rel`` -- the tolerance is a fraction of |paper|; ``at_most``
     -- the paper states a bound, within when project <= paper + tolerance. A rule's unit must be

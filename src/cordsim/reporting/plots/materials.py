@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from cordsim.fitting import Curve  # noqa: E402
+from cordsim.fitting.fit import Curve  # noqa: E402
 
 VIRTUAL_NOTE = "VIRTUAL data: generated from Table 1 + noise, not experimental"
 

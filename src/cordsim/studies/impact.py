@@ -1,7 +1,7 @@
 """The paper's impact studies: mesh convergence (Richardson / GCI), pellet velocity and pia.
 
 * :func:`plan`: the runs each study needs, as variants of the validation runs (same spec shape
-  as :func:`cordsim.impact_plan.plan`, plus the mesh). A variant identical to a validation
+  as :func:`cordsim.plan.impact.plan`, plus the mesh). A variant identical to a validation
   run (the 0.13 mm Ogden pia; the 0.8 mm mesh of the convergence triplet unless the study's
   ``impact:`` overrides -- an earlier end, subcycling -- set it apart) *is* that run: it is
   named, never run twice. Study runs are ``<pellet>_<study>_<variant>`` (``I_mesh_h0.4``,
@@ -11,7 +11,8 @@
 * :func:`reproduction_rows`: the rows of ``results/tables/reproduction.csv`` these studies fill
   (:func:`pia_area_rows`: the pia's share of the section of the pia study's meshes);
 * :func:`run_trial`: a run's pellet trajectory as a (t, d) trial for the paper's phase split and
-  trial average (Fig. 3; the digitised trials: :func:`cordsim.experimental.experimental_trials`).
+  trial average (Fig. 3; the digitised trials:
+  :func:`cordsim.data.experimental.experimental_trials`).
 """
 
 from __future__ import annotations
@@ -26,9 +27,9 @@ import pandas as pd
 import xarray as xr
 
 from cordsim.analysis import gci, grid_size
-from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
-from cordsim.paper import reported_as_printed as printed
-from cordsim.reproduction import row
+from cordsim.data.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
+from cordsim.data.paper import reported_as_printed as printed
+from cordsim.reporting.reproduction import row
 from cordsim.scenarios.common import sorted_keys
 from cordsim.scenarios.impact_metrics import sampled_contact_end
 
@@ -73,7 +74,7 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     """The runs of the ``studies:`` config section for each pellet of the validation runs in QLV
     ``reading`` (``validation``: run name -> spec with its ``mesh``). ``meshes``: the mesh
     catalogue (name -> parameters, ``pia_thickness_mm`` among them); ``velocities``: the paper's
-    table (``cordsim.paper.load_table("velocities")``)."""
+    table (``cordsim.data.paper.load_table("velocities")``)."""
     base = {spec["pellet"]: (name, spec) for name, spec in validation.items()
             if spec["reading"] == reading}
     _check("reading", reading, bool(base), f"a reading of the validation runs "

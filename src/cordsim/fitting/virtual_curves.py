@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from cordsim.fitting import Curve, ResponseFn, model_stress
+from cordsim.fitting.fit import Curve, ResponseFn, model_stress
 
 
 def virtual_curve(response: ResponseFn, spec: Mapping[str, Any], strain_rate_per_s: float,

@@ -15,7 +15,7 @@ from collections.abc import Iterable
 import matplotlib.pyplot as plt
 import xarray as xr
 
-from cordsim.paper import reported_value
+from cordsim.data.paper import reported_value
 
 PHASE_COLORS = {"loading": "tab:blue", "rebound": "tab:orange", "unloading": "tab:green"}
 NO_DATA_NOTE = "no experimental curves are bundled (data/experimental/impact/ is empty)"

@@ -2,8 +2,8 @@
 
 Laid out for a reader: a banner first (the configuration, SMOKE in large type for the smoke
 configuration, commit, date, machine: :class:`Banner`), the verdict (every reported number: paper,
-ours, tolerance, within), a table of contents, the figures in the paper's order with what each
-shows beside the paper's caption (:data:`cordsim.plots.captions.FIGURES`), then the tables, the
+ours, tolerance, within), a table of contents, the figures in the paper's order with what each shows
+beside the paper's caption (:data:`cordsim.reporting.plots.captions.FIGURES`), then the tables, the
 open questions (``data/paper/assumptions.csv`` rows) and the cost of each stage (Snakemake's
 benchmark TSVs).
 
@@ -31,7 +31,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cordsim.plots.captions import FIGURES
+from cordsim.reporting.plots.captions import FIGURES
 
 VIRTUAL_BADGE = '<span class="virtual">VIRTUAL DATA: generated, not measured</span>'
 #: the benchmark TSV columns the cost table needs (Snakemake writes more)
@@ -160,14 +160,14 @@ def render(inputs: Sequence[str | Path], *, banner: Banner, verdict: str, expect
 
     ``inputs``: every file the report was given; ``banner``: the run it reports; ``verdict``:
     the reproduction table's path (``results/tables/reproduction.csv``, judged columns,
-    :data:`cordsim.reproduction.JUDGED_COLUMNS`); ``expected``: the paths a complete study has
-    (absent ones are listed as missing); ``tables``: section heading -> CSV path, rendered in
+    :data:`cordsim.reporting.reproduction.JUDGED_COLUMNS`); ``expected``: the paths a complete study
+    has (absent ones are listed as missing); ``tables``: section heading -> CSV path, rendered in
     that order after the figures, before any other CSV input (or marked missing);
-    ``open_questions``: topic -> quantities of ``assumptions`` (its ``quantity`` column) that
-    answer it; ``virtual_figures``: figure stems (``fig4``) built on virtual data (flagged where
-    present); ``unbenchmarked``: rules without a ``benchmark:`` directive, whose cost the stage
-    sums cannot include (named, not hidden); ``stage_of``: benchmark path (relative to
-    ``benchmark_root``) -> the stage its cost counts for (:func:`stage_costs`)."""
+    ``open_questions``: topic -> quantities of ``assumptions`` (its ``quantity`` column) that answer
+    it; ``virtual_figures``: figure stems (``fig4``) built on virtual data (flagged where present);
+    ``unbenchmarked``: rules without a ``benchmark:`` directive, whose cost the stage sums cannot
+    include (named, not hidden); ``stage_of``: benchmark path (relative to ``benchmark_root``) ->
+    the stage its cost counts for (:func:`stage_costs`)."""
     paths = [Path(p) for p in inputs]
     given = {p.as_posix() for p in paths}
     missing = [p for p in expected if Path(p).as_posix() not in given]
@@ -323,7 +323,7 @@ def _figure(path: Path, virtual: bool, smoke: bool) -> str:
     title = caption.title if caption else path.stem
     text = (f"<p><b>Shows:</b> {html.escape(caption.ours)}</p>"
             f"<p><b>The paper:</b> {html.escape(caption.paper)}</p>" if caption else
-            '<p class="missing">no caption recorded (cordsim.plots.captions.FIGURES)</p>')
+            '<p class="missing">no caption recorded (cordsim.reporting.plots.captions.FIGURES)</p>')
     flags = (f" {VIRTUAL_BADGE}" if virtual else "") + (
         ' <span class="missing">SMOKE configuration: not a study result</span>' if smoke else "")
     pdf = path.with_suffix(".pdf").as_posix()

@@ -11,9 +11,9 @@
 * Fig. 11: pellet trajectories at the min / average / max velocities of the paper's table.
 
 Every function takes ``runs`` (run name -> dataset), ``members`` (pellet -> [(variant, run)]),
-``pia`` (run -> its pia model and thickness, :attr:`cordsim.studies.StudyPlan.pia`), the
+``pia`` (run -> its pia model and thickness, :attr:`cordsim.studies.impact.StudyPlan.pia`), the
 digitised ``curves`` (``read_curve(.., "impact")`` frames) and the QLV ``reading`` of the runs.
-Runs that are not the paper's model are stamped (:func:`cordsim.plots.common.title`).
+Runs that are not the paper's model are stamped (:func:`cordsim.reporting.plots.common.title`).
 """
 
 from __future__ import annotations
@@ -29,10 +29,10 @@ import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from cordsim.analysis import TrialAverage, average_trials  # noqa: E402
-from cordsim.experimental import experimental_trials  # noqa: E402
-from cordsim.plots.common import (PHASE_COLORS, data_note, footer, title,  # noqa: E402
-                                  unique_legend)
-from cordsim.studies import run_trial  # noqa: E402
+from cordsim.data.experimental import experimental_trials  # noqa: E402
+from cordsim.reporting.plots.common import (PHASE_COLORS, data_note, footer, title,  # noqa: E402
+                                            unique_legend)
+from cordsim.studies.impact import run_trial  # noqa: E402
 
 Members = Mapping[str, Sequence[Sequence[str]]]
 VIRTUAL_NOTE = ("VIRTUAL trials: model runs at the paper's min / average / max pellet velocities "

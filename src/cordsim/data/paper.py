@@ -48,7 +48,7 @@ class PaperDataError(ValueError):
 
 def paper_dir() -> Path:
     """The repository's ``data/paper`` folder (the package is installed from ``src/``)."""
-    return Path(__file__).resolve().parents[2] / "data" / "paper"
+    return Path(__file__).resolve().parents[3] / "data" / "paper"
 
 
 def load_table(name: str, directory: str | Path | None = None) -> pd.DataFrame:

@@ -25,7 +25,7 @@ NO_DATA_NOTE = "no experimental curves are bundled (data/experimental/indentatio
 def fig6(runs: Mapping[tuple[float, str], xr.Dataset], default_reading: str,
          curves: Sequence[pd.DataFrame], divergence_compression: float) -> plt.Figure:
     """``runs``: (rate /s, reading) -> indentation dataset; ``curves``: validated experimental
-    frames (``cordsim.experimental.read_curve``, kind ``indentation``), possibly none."""
+    frames (``cordsim.data.experimental.read_curve``, kind ``indentation``), possibly none."""
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     rates = sorted({rate for rate, _ in runs})
     colors = dict(zip(rates, plt.get_cmap("viridis")(np.linspace(0.0, 0.8, len(rates)))))

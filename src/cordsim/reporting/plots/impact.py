@@ -14,7 +14,8 @@
 
 Experimental trials are drawn only from digitised files in ``data/experimental/impact/``; when
 there are none the figure says where they would appear. Runs are the default QLV reading, one per
-pellet; runs that are not the paper's model are stamped (:func:`cordsim.plots.common.title`).
+pellet; runs that are not the paper's model are stamped
+(:func:`cordsim.reporting.plots.common.title`).
 """
 
 from __future__ import annotations
@@ -31,10 +32,10 @@ import xarray as xr  # noqa: E402
 
 from cordsim.analysis import average_trials  # noqa: E402
 from cordsim.analysis.phases import PHASES  # noqa: E402
-from cordsim.experimental import experimental_trials  # noqa: E402
-from cordsim.paper import reported_value  # noqa: E402
-from cordsim.plots.common import (PHASE_COLORS, data_note, footer, stamp,  # noqa: E402
-                                  title, unique_legend)
+from cordsim.data.experimental import experimental_trials  # noqa: E402
+from cordsim.data.paper import reported_value  # noqa: E402
+from cordsim.reporting.plots.common import (PHASE_COLORS, data_note, footer, stamp,  # noqa: E402
+                                            title, unique_legend)
 from cordsim.scenarios.impact_metrics import phases, sampled_contact_end  # noqa: E402
 from cordsim.scenarios.impact_settings import PAPER_PELLETS  # noqa: E402
 

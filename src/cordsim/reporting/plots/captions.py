@@ -1,7 +1,7 @@
 """What each figure of the study shows, beside what the paper says its figure shows.
 
 One :class:`Caption` per figure stem, in the paper's order (Figs 1-13), then the project's own
-figures. The report (:mod:`cordsim.report`) lays the figures out in this order with these
+figures. The report (:mod:`cordsim.reporting.report`) lays the figures out in this order with these
 captions. ``paper`` quotes the paper's caption where it prints one; for the figures it prints
 none (Figs 2, 6-13 in the text the project works from) it says what the paper's text says the
 figure shows, and says so.

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
-from cordsim.config import ConfigError
+from cordsim.config.validate import ConfigError
 from cordsim.gap.effects import CANDIDATES, OUTSIDE, apply
 from cordsim.gap.library import cases
 from cordsim.materials.params import validate, validate_variants
@@ -30,7 +30,7 @@ Rule = Callable[[Mapping[str, Any]], Iterator[str]]
 
 def check_consistency(config: Mapping[str, Any]) -> None:
     """Raise :class:`ConfigError` listing every broken cross-field rule of a configuration that
-    already passed the schema (:func:`cordsim.config.validate_config`)."""
+    already passed the schema (:func:`cordsim.config.validate.validate_config`)."""
     lines = [line for rule in RULES for line in rule(config)]
     if lines:
         raise ConfigError("inconsistent configuration:\n  " + "\n  ".join(lines))
@@ -94,7 +94,7 @@ def meshes(config: Mapping[str, Any]) -> Iterator[str]:
         if n > MAX_ELEMENTS:
             yield (f"meshes.builds[{i}].element_size_mm = {entry['element_size_mm']!r}: about "
                    f"{n:.3g} elements for {name}, over the guard of {MAX_ELEMENTS:,} "
-                   "(cordsim.config_rules.MAX_ELEMENTS)")
+                   "(cordsim.config.rules.MAX_ELEMENTS)")
     for key, name in mesh_references(config):
         if name not in built:
             yield f"{key} = {name!r}: not among meshes.builds (built: {', '.join(sorted(built))})"

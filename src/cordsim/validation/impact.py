@@ -34,9 +34,9 @@ import pandas as pd
 import xarray as xr
 
 from cordsim.analysis import average_trials, cora
-from cordsim.experimental import NEEDS_IMPACT_TRIALS, experimental_trials
-from cordsim.paper import reported_as_printed as printed
-from cordsim.reproduction import row
+from cordsim.data.experimental import NEEDS_IMPACT_TRIALS, experimental_trials
+from cordsim.data.paper import reported_as_printed as printed
+from cordsim.reporting.reproduction import row
 from cordsim.scenarios.impact_metrics import phases
 from cordsim.scenarios.impact_settings import PAPER_PELLETS
 
@@ -52,7 +52,7 @@ def reading_comparison(runs: Mapping[str, xr.Dataset], paper: Mapping[tuple[str,
     """Both QLV readings on the reported compressions and area reductions: one row per reading,
     pellet and quantity (fractions), then per reading the mean |relative difference|.
 
-    ``paper`` maps (quantity, case) -> reported value as a fraction (``cordsim.paper``)."""
+    ``paper`` maps (quantity, case) -> reported value as a fraction (``cordsim.data.paper``)."""
     rows = []
     for run, ds in sorted(runs.items()):
         for quantity in ("transverse_compression", "cross_section_area_reduction"):

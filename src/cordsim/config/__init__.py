@@ -1,0 +1,1 @@
+"""Configuration: validation with one clear message per key, cross-field rules, units."""

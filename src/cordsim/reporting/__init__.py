@@ -1,0 +1,1 @@
+"""The report, the reproduction table and the figures."""

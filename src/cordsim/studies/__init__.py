@@ -1,0 +1,1 @@
+"""The paper's impact studies: mesh convergence, pellet velocity and pia thickness."""

@@ -1,0 +1,1 @@
+"""The validation cases against the experiments: the paper's comparison rows."""
