@@ -3,8 +3,8 @@
 
 from snakemake.utils import min_version
 
-from cordsim.config import check_yaml_syntax
-from cordsim.run_estimate import MEASURED_CONFIGS, load_costs, summary
+from cordsim.config.validate import check_yaml_syntax
+from cordsim.plan.estimate import MEASURED_CONFIGS, load_costs, summary
 
 min_version("9.0")
 
