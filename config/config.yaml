@@ -1,5 +1,5 @@
 # cordsim: the paper's study, every value explicit. Keys carry their unit (converted to SI once,
-# in cordsim.config.units). Validated against workflow/schemas/config.schema.yaml before any job
+# in cordsim.units). Validated against workflow/schemas/config.schema.yaml before any job
 # starts.
 # Sources: data/paper/materials.csv (Table 1) and data/paper/assumptions.csv (what the paper omits).
 

@@ -23,7 +23,7 @@ from cordsim.data.paper import load_table  # noqa: E402
 from cordsim.reporting.plots.captions import FIGURES  # noqa: E402
 from cordsim.reporting.report import (VIRTUAL_BADGE, Banner, git_commit,  # noqa: E402
                                       read_benchmark, render, stage_costs)
-from cordsim.reporting.reproduction import (COLUMNS, JUDGED_COLUMNS, complete,  # noqa: E402
+from cordsim.validation.reproduction import (COLUMNS, JUDGED_COLUMNS, complete,  # noqa: E402
                                             row, table)
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from cordsim.io import write_csv
-from cordsim.reporting.reproduction import COLUMNS, combine, row, table
+from cordsim.validation.reproduction import COLUMNS, combine, row, table
 
 
 def test_rel_diff_is_computed_from_the_values():
@@ -34,7 +34,7 @@ def _rules(*rows):
 
 
 def test_judge_reads_each_comparison_and_leaves_unjudged_rows_empty():
-    from cordsim.reporting.reproduction import JUDGED_COLUMNS, judge
+    from cordsim.validation.reproduction import JUDGED_COLUMNS, judge
     df = table([row("transverse_compression", "pellet_I", 63.0, 65.9, "%"),
                 row("transverse_compression", "pellet_III", 76.0, 79.5, "%"),
                 row("impact_mesh_difference_max", "m", 1.5, 1.49, "%"),
@@ -55,7 +55,7 @@ def test_judge_reads_each_comparison_and_leaves_unjudged_rows_empty():
 
 
 def test_judge_refuses_a_rule_in_another_unit_or_an_unknown_comparison():
-    from cordsim.reporting.reproduction import judge
+    from cordsim.validation.reproduction import judge
     df = table([row("transverse_compression", "pellet_I", 63.0, 65.9, "%")])
     with pytest.raises(ValueError, match="unit '1' differs"):
         judge(df, _rules(("transverse_compression", "*", 0.03, "1", "abs", "")))

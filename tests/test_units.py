@@ -2,7 +2,7 @@
 
 import pytest
 
-from cordsim.config.units import si_mapping, split_unit, to_si
+from cordsim.units import si_mapping, split_unit, to_si
 
 
 @pytest.mark.parametrize("key, name, factor", [

@@ -2,7 +2,7 @@
 finite element study (Ogden + QLV cord, Ogden pia; indentation and pellet-impact validation).
 
 SI units (m, kg, s, N, Pa) everywhere inside the package; configuration values carry their unit
-in the key name and are converted once, in :mod:`cordsim.config.units`.
+in the key name and are converted once, in :mod:`cordsim.units`.
 
 Importing the package points Numba's on-disk cache (unless ``NUMBA_CACHE_DIR`` is already set) at
 ``.numba_cache/<source hash>`` inside the project, the hash of :data:`JIT_SOURCES`: Numba does not

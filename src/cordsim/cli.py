@@ -35,7 +35,7 @@ import yaml
 
 from cordsim.config.validate import yaml_syntax_error
 from cordsim.solver.errors import SimulationError
-from cordsim.config.units import si_mapping
+from cordsim.units import si_mapping
 
 _REQUIRED = ("mesh", "parts", "run", "output")
 _TOP_KEYS = {*_REQUIRED, "bcs"}

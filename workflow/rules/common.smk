@@ -56,7 +56,7 @@ PLOT_HASH = {name: source_hash(*plot_sources(name))
 
 STAGE_TARGETS = []
 # each stage appends its results/tables/reproduction/<stage>.csv (rows:
-# cordsim.reporting.reproduction.row)
+# cordsim.validation.reproduction.row)
 REPRODUCTION_PARTS = []
 
 

@@ -3,7 +3,7 @@
 from cordsim.io import save_figure, script_logging
 from cordsim.mesh import load
 from cordsim.reporting.plots.setup import fig2
-from cordsim.config.units import to_si
+from cordsim.units import to_si
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

@@ -8,7 +8,7 @@ import numpy as np
 from cordsim.fitting import fit as fitting
 from cordsim.data.experimental import read_curve
 from cordsim.io import script_logging, write_json, write_netcdf
-from cordsim.config.units import si_mapping, to_si
+from cordsim.units import si_mapping, to_si
 
 log = script_logging(snakemake.log[0])
 root = Path(snakemake.input.schema).parents[1]  # data/experimental

@@ -4,7 +4,7 @@ import pandas as pd
 
 from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.reporting.reproduction import table
+from cordsim.validation.reproduction import table
 from cordsim.validation.impact import reproduction_rows
 
 log = script_logging(snakemake.log[0])

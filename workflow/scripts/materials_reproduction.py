@@ -6,7 +6,7 @@ import pandas as pd
 
 from cordsim.fitting.table1 import reproduction_rows
 from cordsim.io import script_logging, write_csv
-from cordsim.reporting.reproduction import table
+from cordsim.validation.reproduction import table
 
 log = script_logging(snakemake.log[0])
 table1 = pd.read_csv(snakemake.input.table1, keep_default_na=False, na_values=[""])

@@ -3,7 +3,7 @@ for every reported number no stage wrote (saying why), each row judged against i
 
 from cordsim.io import script_logging, write_csv
 from cordsim.data.paper import load_table
-from cordsim.reporting.reproduction import combine, complete, judge
+from cordsim.validation.reproduction import combine, complete, judge
 
 log = script_logging(snakemake.log[0])
 df = judge(complete(combine(snakemake.input.parts), load_table("reported")),

@@ -1,1 +1,1 @@
-"""Configuration: validation with one clear message per key, cross-field rules, units."""
+"""Configuration: validation with one clear message per key, and the cross-field rules."""

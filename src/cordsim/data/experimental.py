@@ -6,7 +6,7 @@ one CSV per curve into ``data/experimental/<kind>/`` (kinds: ``cord_compression`
 ``data/experimental/schema/`` (columns, units, ranges, sign convention). This module is the one
 reader: it validates a file against its schema and stops with a message naming the file, column,
 row and value, then returns the curve with SI column names (``nominal_stress_kPa`` becomes
-``nominal_stress`` in Pa, via :mod:`cordsim.config.units`).
+``nominal_stress`` in Pa, via :mod:`cordsim.units`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from cordsim.io import listed
-from cordsim.config.units import split_unit, to_si
+from cordsim.units import split_unit, to_si
 
 KINDS: tuple[str, ...] = ("cord_compression", "pia_tension", "indentation", "impact")
 

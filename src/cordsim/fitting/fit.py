@@ -41,7 +41,7 @@ import xarray as xr
 from scipy.optimize import least_squares
 from scipy.signal import lfilter
 
-from cordsim.config.units import to_si
+from cordsim.units import to_si
 
 #: (spec, strain_rate_per_s, final_strain, n_steps) -> Dataset with engineering_strain,
 #: nominal_stress, true_stress over coordinate time (the uniaxial_response contract)
@@ -216,7 +216,7 @@ class CordParameters:
     @staticmethod
     def bounds(b: Mapping[str, Sequence[float]]) -> tuple[np.ndarray, np.ndarray]:
         """Box bounds from SI ``{mu: [lo, hi], alpha: [...], beta: [...], z: [...]}`` (the
-        ``fitting.bounds`` config section through :func:`cordsim.config.units.si_mapping`)."""
+        ``fitting.bounds`` config section through :func:`cordsim.units.si_mapping`)."""
         mu, al, be, z = (np.asarray(b[k], float) for k in ("mu", "alpha", "beta", "z"))
         span = np.log(be[1] / be[0])
         lo = np.array([np.log(mu[0]), np.log(al[0]), *[z[0]] * 3, np.log(be[0]), 0.0, 0.0])

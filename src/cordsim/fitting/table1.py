@@ -14,7 +14,7 @@ import pandas as pd
 
 from cordsim.data import paper
 from cordsim.fitting.fit import TIGHT_TOLERANCE, spec_parameters
-from cordsim.reporting.reproduction import row
+from cordsim.validation.reproduction import row
 
 #: unit of each fitted parameter in the Table 1 comparison
 PARAMETER_UNITS = {"mu": "Pa", "alpha": "1", "G": "1", "beta": "1/s"}

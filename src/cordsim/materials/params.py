@@ -17,7 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any
 
-from cordsim.config.units import split_unit, to_si
+from cordsim.units import split_unit, to_si
 
 if TYPE_CHECKING:
     from cordsim.materials.law import Law

@@ -29,7 +29,7 @@ import numpy as np
 from cordsim.io import atomic_path
 from cordsim.materials.moduli import bulk_from_shear
 from cordsim.mesh.model import Mesh
-from cordsim.config.units import si_mapping
+from cordsim.units import si_mapping
 
 # SI -> deck units (mm, ms, kg): length 1e3, time 1e3, stress Pa -> GPa 1e-9, kg/m^3 -> kg/mm^3 1e-9
 LENGTH, PER_TIME, STRESS, DENSITY = 1e3, 1e-3, 1e-9, 1e-9

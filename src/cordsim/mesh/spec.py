@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
-from cordsim.config.units import si_mapping, split_unit
+from cordsim.units import si_mapping, split_unit
 
 #: model extents: ``full`` (all x, z in [-L/2, L/2]), ``half`` (x >= 0, mid-sagittal symmetry),
 #: ``quarter`` (x >= 0 and z >= 0, mid-sagittal and mid-span symmetry) -- docs/architecture.md axes

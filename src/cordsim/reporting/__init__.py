@@ -1,1 +1,1 @@
-"""The report, the reproduction table and the figures."""
+"""The study report and the figures."""

@@ -158,11 +158,11 @@ def render(inputs: Sequence[str | Path], *, banner: Banner, verdict: str, expect
            stage_of: Mapping[str, str] | None = None) -> str:
     """The report page as one HTML string.
 
-    ``inputs``: every file the report was given; ``banner``: the run it reports; ``verdict``:
-    the reproduction table's path (``results/tables/reproduction.csv``, judged columns,
-    :data:`cordsim.reporting.reproduction.JUDGED_COLUMNS`); ``expected``: the paths a complete study
-    has (absent ones are listed as missing); ``tables``: section heading -> CSV path, rendered in
-    that order after the figures, before any other CSV input (or marked missing);
+    ``inputs``: every file the report was given; ``banner``: the run it reports; ``verdict``: the
+    reproduction table's path (``results/tables/reproduction.csv``, judged columns,
+    :data:`cordsim.validation.reproduction.JUDGED_COLUMNS`); ``expected``: the paths a complete
+    study has (absent ones are listed as missing); ``tables``: section heading -> CSV path, rendered
+    in that order after the figures, before any other CSV input (or marked missing);
     ``open_questions``: topic -> quantities of ``assumptions`` (its ``quantity`` column) that answer
     it; ``virtual_figures``: figure stems (``fig4``) built on virtual data (flagged where present);
     ``unbenchmarked``: rules without a ``benchmark:`` directive, whose cost the stage sums cannot

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from cordsim.config.units import si_mapping, split_unit
+from cordsim.units import si_mapping, split_unit
 
 #: the paper's pellets and their face areas, m^2
 PAPER_PELLETS = {"I": 314e-6, "II": 157e-6, "III": 78.5e-6}

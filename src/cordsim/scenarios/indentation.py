@@ -52,7 +52,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from cordsim.reporting.reproduction import row
+from cordsim.validation.reproduction import row
 from cordsim.scenarios.common import (build_parts, fixed_support, full_model_factor,
                                       symmetry_bcs, y_extent)
 from cordsim.solver.contact import ContactImpulse, ContactPair
@@ -61,7 +61,7 @@ from cordsim.solver.engine import Engine
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.model import FORMULATIONS, RunSettings
 from cordsim.solver.rigid import FlatCylinder, PrescribedBody
-from cordsim.config.units import si_mapping
+from cordsim.units import si_mapping
 
 #: compression window of the force comparisons (:func:`force_at`): ~8 output rows at the default
 #: output step (each already a mean over its step), narrow against the 10% study steps

@@ -29,7 +29,7 @@ import xarray as xr
 from cordsim.analysis import gci, grid_size
 from cordsim.data.experimental import NEEDS_IMPACT_TRIALS, experimental_max_deformation
 from cordsim.data.paper import reported_as_printed as printed
-from cordsim.reporting.reproduction import row
+from cordsim.validation.reproduction import row
 from cordsim.scenarios.common import sorted_keys
 from cordsim.scenarios.impact_metrics import sampled_contact_end
 

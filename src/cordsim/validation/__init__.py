@@ -1,1 +1,1 @@
-"""The validation cases against the experiments: the paper's comparison rows."""
+"""The comparisons with the paper and the experiments: the reproduction table and its rows."""

@@ -36,7 +36,7 @@ import xarray as xr
 from cordsim.analysis import average_trials, cora
 from cordsim.data.experimental import NEEDS_IMPACT_TRIALS, experimental_trials
 from cordsim.data.paper import reported_as_printed as printed
-from cordsim.reporting.reproduction import row
+from cordsim.validation.reproduction import row
 from cordsim.scenarios.impact_metrics import phases
 from cordsim.scenarios.impact_settings import PAPER_PELLETS
 
