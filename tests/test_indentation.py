@@ -14,13 +14,15 @@ import yaml
 
 from cordsim.config.validate import ConfigError, validate_config
 from cordsim.mesh import MeshSpec, build
+from cordsim.plan.indentation import convergence_table, mass_scaling_check, plan
 from cordsim.reporting.plots.indentation import NO_DATA_NOTE, fig6
 from cordsim.scenarios.common import y_extent
-from cordsim.scenarios.indentation import (FORCE_WINDOW, IndentationSetup, apply_preload,
-                                           build_model, convergence_table, excess_variation,
-                                           force_at, indent, inertia_summary,
-                                           mass_scaling_check, plan, reproduction_rows,
-                                           within_sd_limit)
+from cordsim.scenarios.indentation import apply_preload, indent
+from cordsim.scenarios.indentation_metrics import (FORCE_WINDOW, excess_variation, force_at,
+                                                   inertia_summary)
+from cordsim.scenarios.indentation_model import build_model
+from cordsim.scenarios.indentation_settings import IndentationSetup
+from cordsim.validation.indentation import reproduction_rows, within_sd_limit
 
 ROOT = Path(__file__).resolve().parents[1]
 MATERIALS = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["materials"]

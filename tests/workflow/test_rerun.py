@@ -144,9 +144,12 @@ def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, chang
 
 
 @pytest.mark.parametrize("module, edit, expected", [
-    # the indentation scenario: the indentation runs, and the gap library's (its hash holds
-    # every scenario) -- no warm-up, whose rerun would rerun every simulation
-    ("scenarios/indentation.py", "code", {**INDENTATION, **GAP, **REPORT}),
+    # a module of the indentation case (settings, model, run or its metrics: each in
+    # INDENTATION_HASH): the indentation runs, and the gap library's (its hash holds every
+    # scenario) -- no warm-up, whose rerun would rerun every simulation
+    *[(module, "code", {**INDENTATION, **GAP, **REPORT})
+      for module in ("scenarios/indentation.py", "scenarios/indentation_settings.py",
+                     "scenarios/indentation_model.py", "scenarios/indentation_metrics.py")],
     # a module of the impact case (settings, model, run or its metrics: each in IMPACT_HASH):
     # every impact run and relaxation, validation and study alike, all that reads them, and the
     # gap library -- not the LS-DYNA deck (it reads the mesh and its params, no run)
@@ -154,9 +157,10 @@ def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, chang
                         **runs(*STUDY_RUNS), **GAP, **REPORT})
       for module in ("scenarios/impact.py", "scenarios/impact_settings.py",
                      "scenarios/impact_model.py", "scenarios/impact_metrics.py")],
-    # the impact plan: no job (the runs get what it plans as params; the runs table follows its
+    # a case's plan: no job (the runs get what it plans as params; the runs table follows its
     # script, like every analysis rule)
     ("plan/impact.py", "code", {}),
+    ("plan/indentation.py", "code", {}),
     # a diagnosis module: no job (analysis rules follow their scripts; docs/gap.md)
     ("gap/where.py", "code", {}),
     # a plotting module: exactly the figures it draws, and the report that shows them

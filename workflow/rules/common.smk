@@ -40,7 +40,13 @@ MATERIAL_HASH = source_hash(*_SOLVER, "fitting/fit.py")
 IMPACT_HASH = source_hash(*_SCENARIO, "scenarios/impact.py", "scenarios/impact_settings.py",
                           "scenarios/impact_model.py", "scenarios/impact_metrics.py",
                           "scenarios/metrics.py", "analysis")
-INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py")
+# the indentation case's modules (settings, model, run, its metrics; not cordsim.plan.indentation
+# nor cordsim.validation.indentation: the plan reaches the runs as their params, the comparison
+# reads their results)
+INDENTATION_HASH = source_hash(*_SCENARIO, "scenarios/indentation.py",
+                               "scenarios/indentation_settings.py",
+                               "scenarios/indentation_model.py",
+                               "scenarios/indentation_metrics.py")
 # the gap library's and the virtual experiments' sources, not the diagnosis modules (fit, stats,
 # where, report ...): like every analysis rule the diagnoses follow their scripts, so an edit of
 # those modules is rerun with --forcerun gap_diagnose_blind, and no simulation reruns for it

@@ -1,13 +1,13 @@
 # Indentation stage: the Fradet et al. (2016) transverse indentation case. Every run
 # (three rates x both QLV readings on the study mesh, the mesh study, the mass-scaling check) is
-# named by cordsim.scenarios.indentation.plan; then the mesh-study table, the runs table (cost,
+# named by cordsim.plan.indentation.plan; then the mesh-study table, the runs table (cost,
 # inertia), the mass-scaling check, Fig. 6 and this case's reproduction rows.
 
 import os
 import re
 
 from cordsim.data.experimental import find_files
-from cordsim.scenarios.indentation import plan
+from cordsim.plan.indentation import plan
 
 IND = config["indentation"]
 IND_PLAN = plan(IND, config["materials"])

@@ -1,7 +1,7 @@
 """Mesh study: force at 10-50% compression per mesh: results/tables/indentation_convergence.csv."""
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.scenarios.indentation import convergence_table
+from cordsim.plan.indentation import convergence_table
 
 log = script_logging(snakemake.log[0])
 runs = {ds.attrs["element_size_mm"]: ds for ds in map(read_netcdf, snakemake.input)}

@@ -3,7 +3,7 @@
 import pandas as pd
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.scenarios.indentation import mass_scaling_check
+from cordsim.plan.indentation import mass_scaling_check
 
 log = script_logging(snakemake.log[0])
 row = mass_scaling_check(read_netcdf(snakemake.input.scaled),

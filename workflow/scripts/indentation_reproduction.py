@@ -5,8 +5,8 @@ from pathlib import Path
 from cordsim.data.experimental import read_curve
 from cordsim.io import read_netcdf, script_logging, write_csv
 from cordsim.data.paper import reported_value
+from cordsim.validation.indentation import reproduction_rows
 from cordsim.validation.reproduction import table
-from cordsim.scenarios.indentation import reproduction_rows
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params

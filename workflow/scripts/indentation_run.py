@@ -4,7 +4,9 @@ import numba
 
 from cordsim.io import script_logging, write_netcdf
 from cordsim.mesh import load
-from cordsim.scenarios.indentation import IndentationSetup, run_indentation, run_summary
+from cordsim.plan.indentation import run_summary
+from cordsim.scenarios.indentation import run_indentation
+from cordsim.scenarios.indentation_settings import IndentationSetup
 
 log = script_logging(snakemake.log[0])
 numba.set_num_threads(snakemake.threads)

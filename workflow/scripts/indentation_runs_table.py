@@ -3,7 +3,7 @@
 import pandas as pd
 
 from cordsim.io import read_netcdf, script_logging, write_csv
-from cordsim.scenarios.indentation import run_summary
+from cordsim.plan.indentation import run_summary
 
 log = script_logging(snakemake.log[0])
 df = pd.DataFrame([run_summary(name, read_netcdf(path))

@@ -31,7 +31,7 @@ import xarray as xr
 from cordsim.gap import space
 from cordsim.gap.effects import apply, support_settings
 from cordsim.mesh import Mesh
-from cordsim.scenarios import impact, impact_settings, indentation
+from cordsim.scenarios import impact, impact_settings, indentation, indentation_settings
 
 CHANNELS = ("impact", "indentation")
 #: channel -> (abscissa name, unit, ordinate name, unit)
@@ -206,7 +206,7 @@ def run_case(case: Case, mesh: Mesh, materials: Mapping[str, Mapping[str, Any]],
         if case.rate not in targets:
             raise ValueError(f"gap.library.indentation_rates: no entry for rate {case.rate:g} /s;"
                              f" given: {sorted(targets)}")
-        setup = indentation.IndentationSetup.from_config({
+        setup = indentation_settings.IndentationSetup.from_config({
             **indentation_section["model"], "rate_per_s": case.rate,
             "target_dt_us": targets[case.rate],
             "final_compression": settings["final_compression"] + 0.01})
