@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from cordsim.cli import COMMANDS, main
+from cordsim.gap import report as gap_report
 from cordsim.gap.trials import read_experiment
 from cordsim.io import read_netcdf
 from cordsim.solver.boxmesh import box_mesh
@@ -75,8 +76,8 @@ def test_example_is_diagnosed_through_the_shipped_library(tmp_path, capsys):
     out = tmp_path / "report"
     assert main(["diagnose", str(EXAMPLES / "diagnose" / "experiment"), "--out", str(out)]) == 0
     assert capsys.readouterr().out.startswith("cause: ")
-    report = json.loads((out / "gap_report.json").read_text())
-    assert report["answer"] and set(report["where"]["cases"]) == {"impact_I", "impact_II"}
+    report = gap_report.read(out / "gap_report.json")
+    assert report.answer.label and set(report.where.cases) == {"impact_I", "impact_II"}
 
 
 @pytest.mark.parametrize("command", [[], *([name] for name in COMMANDS)])

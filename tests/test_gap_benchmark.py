@@ -12,7 +12,7 @@ import pytest
 from test_gap_diagnose import library
 
 from cordsim.gap import benchmark, emulator_suite
-from cordsim.gap.diagnose import DiagnosisSettings
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.library import Case
 from cordsim.gap.measurement import (Measurement, correlated_noise, measure_trajectory, peak,
                                      sampled)

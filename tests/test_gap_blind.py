@@ -2,19 +2,44 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
-from test_gap_diagnose import NOMINAL, NUIS, library
+from test_gap_diagnose import NOMINAL, NUIS, library, ranking_row
 
 from cordsim.gap import blind, emulator, paper_gap, space
+from cordsim.gap.answer import Answer
+from cordsim.gap.diagnosis import (BestCandidate, ChannelThreshold, Diagnosis, DiagnosisSettings,
+                                   Evaluation, GapSplit, ModelCases, ScopeVerdict, Shrinkage,
+                                   Threshold, Where)
+
+SETTINGS = DiagnosisSettings(calibration=("impact_I",), candidates=("cord_damage",),
+                             noise_multiple=0.0, bic_margin=10.0, residual_fraction=0.35)
+
+
+def report(**fields) -> Diagnosis:
+    """A report with ``fields``; elsewhere no trials, no gap and the answer none."""
+    nothing = Evaluation(GapSplit(0.0, {}), None)
+    neutral = {"data_source": "virtual", "calibration_cases": ("impact_I",),
+               "held_out_cases": (), "n_trials": 0, "where": Where(0.0, {}, {}, {}),
+               "ranking": (), "answer": Answer("none", (), "none", None, None, ""),
+               "mechanism_probabilities": {}, "model_probabilities": {}, "cause": "none",
+               "cause_reason": "", "best_candidate": "none",
+               "threshold": Threshold(0.03, 0.0, 0.0, 0.03, {}), "decision_channels": (),
+               "scopes": {}, "alternatives": (), "shrinkage": Shrinkage("none", nothing, nothing),
+               "after": ModelCases({}), "fitted": {}, "settings": SETTINGS,
+               "emulator_validation": {}}
+    return Diagnosis(**{**neutral, **fields})
 
 
 def _report(cause, best, before=0.2, after=0.01):
-    gap = {"calibration": {"total_rel_rms": before}, "held_out": {"total_rel_rms": before}}
-    gap_after = {"calibration": {"total_rel_rms": after}, "held_out": {"total_rel_rms": after}}
-    return {"cause": cause, "best_candidate": best, "ranking": [
-        {"model": best, "delta_bic": -50.0, "parameters": {"cord_damage.softening": 0.35}}],
-        "shrinkage": {"before": gap, "after": gap_after}}
+    def gap(total):
+        return Evaluation(GapSplit(total, {}), GapSplit(total, {}))
+    return report(cause=cause, best_candidate=best, shrinkage=Shrinkage(best, gap(before),
+                                                                        gap(after)),
+                  ranking=(ranking_row(best, delta_bic=-50.0,
+                                       parameters={"cord_damage.softening": 0.35}),))
 
 
 def test_truth_classes():
@@ -115,31 +140,36 @@ def test_threshold_sweep_redecides_each_case_with_the_reports_other_thresholds()
     case, damage whose best candidate gains only 5 in BIC, is unexplained or missed, never
     named; and a fourth, an outside effect whose best candidate does not resolve its gap, is
     unexplained (correct) above the threshold."""
-    def report(best, before, after, delta_bic=-50.0):
-        row = {"model": best, "delta_bic": delta_bic, "calibration_rel_rms": after}
-        return {"scopes": {"impact": {"gap": before, "noise_floor": 0.004, "best": row,
-                                      "held": [before, after]}},
-                "settings": {"bic_margin": 10.0, "residual_fraction": 0.35,
-                             "noise_multiple": 0.0, "gap_decision": "pooled"},
-                "threshold": {"channels": {"impact": {"gap": before, "noise_floor": 0.004}}}}
-    unresolved = report("cord_damage", 0.02, 0.001)
-    unresolved["scopes"]["impact"]["best"] = None
-    cases = [({"effects": {}}, report("fluid_flow", 0.01, 0.002)),
-             ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001)),
-             ({"effects": {"cord_damage": {}}}, report("cord_damage", 0.02, 0.001, -5.0)),
-             ({"effects": {"cord_stiffness": {}}}, unresolved)]
-    df = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
+    def impact(best, before, after, delta_bic=-50.0, floor=0.004, noise_multiple=0.0,
+               resolved=True):
+        verdict = ScopeVerdict(("impact",), before, floor,
+                               BestCandidate(best, delta_bic, after) if resolved else None, best,
+                               (before, after), {})
+        return report(scopes={"impact": verdict},
+                      settings=dataclasses.replace(SETTINGS, noise_multiple=noise_multiple),
+                      threshold=Threshold(0.03, floor, noise_multiple, 0.03,
+                                          {"impact": ChannelThreshold(before, floor, 0.03)}))
+
+    def suite(noise_multiple=0.0, null_floor=0.004):
+        return [({"effects": {}}, impact("fluid_flow", 0.01, 0.002, floor=null_floor,
+                                         noise_multiple=noise_multiple)),
+                ({"effects": {"cord_damage": {}}},
+                 impact("cord_damage", 0.02, 0.001, noise_multiple=noise_multiple)),
+                ({"effects": {"cord_damage": {}}},
+                 impact("cord_damage", 0.02, 0.001, -5.0, noise_multiple=noise_multiple)),
+                ({"effects": {"cord_stiffness": {}}},
+                 impact("cord_damage", 0.02, 0.001, noise_multiple=noise_multiple,
+                        resolved=False))]
+    df = blind.threshold_sweep(suite(), [0.005, 0.015, 0.03]).set_index("gap_threshold")
     assert list(df.correct) == [2, 3, 1]
     assert list(df.false_findings) == [1, 0, 0]
     assert list(df.misses) == [0, 0, 3]
     assert list(df.wrong) == [2, 1, 3]
-    for _, rep in cases:  # twice a 0.4% noise floor: 0.8%, above the lowest threshold only
-        rep["settings"]["noise_multiple"] = 2.0
-    noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
+    # twice a 0.4% noise floor: 0.8%, above the lowest threshold only
+    noisy = blind.threshold_sweep(suite(2.0), [0.005, 0.015]).set_index("gap_threshold")
     assert list(noisy.correct) == [2, 3]  # 0.8% still below the null case's 1%
-    for where in (cases[0][1]["scopes"]["impact"], cases[0][1]["threshold"]["channels"]["impact"]):
-        where["noise_floor"] = 0.006  # 1.2%: the null case's 1% is noise
-    noisy = blind.threshold_sweep(cases, [0.005, 0.015]).set_index("gap_threshold")
+    # the null case's floor 0.6%, twice that 1.2%: its 1% is noise
+    noisy = blind.threshold_sweep(suite(2.0, 0.006), [0.005, 0.015]).set_index("gap_threshold")
     assert list(noisy.correct) == [3, 3] and list(noisy.false_findings) == [0, 0]
 
 
@@ -148,21 +178,25 @@ def test_threshold_sweep_reads_each_channel_against_its_own_threshold_when_asked
     the gap is sqrt((2^2 + 0.1^2) / 2) = 1.42%, missed at a 1.5% threshold; decided per
     channel the impact gap alone is read there and cord_damage is named. At 0.5% both name it;
     at 3% both miss it."""
-    row = {"model": "cord_damage", "delta_bic": -50.0, "calibration_rel_rms": 0.001}
+    best = BestCandidate("cord_damage", -50.0, 0.001)
     pooled_gap = float(np.hypot(0.02, 0.001) / np.sqrt(2.0))
-    rep = {"scopes": {"impact": {"gap": 0.02, "noise_floor": 0.001, "best": row,
-                                 "held": [0.02, 0.002]},
-                      "indentation": {"gap": 0.001, "noise_floor": 0.001, "best": None,
-                                      "held": [0.02, 0.002]},
-                      "impact+indentation": {"gap": pooled_gap, "noise_floor": 0.001,
-                                             "best": row, "held": [0.02, 0.002]}},
-           "settings": {"bic_margin": 10.0, "residual_fraction": 0.35, "noise_multiple": 2.0,
-                        "gap_decision": "pooled"},
-           "threshold": {"channels": {"impact": {"gap": 0.02, "noise_floor": 0.001},
-                                      "indentation": {"gap": 0.001, "noise_floor": 0.001}}}}
-    cases = [({"effects": {"cord_damage": {}}}, rep)]
-    pooled = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
-    rep["settings"]["gap_decision"] = "per_channel"
-    per_channel = blind.threshold_sweep(cases, [0.005, 0.015, 0.03]).set_index("gap_threshold")
+
+    def verdict(channels, gap, best):
+        return ScopeVerdict(channels, gap, 0.001, best, "cord_damage", (0.02, 0.002), {})
+
+    def case(gap_decision):
+        settings = dataclasses.replace(SETTINGS, noise_multiple=2.0, gap_decision=gap_decision)
+        channels = {"impact": ChannelThreshold(0.02, 0.001, 0.03),
+                    "indentation": ChannelThreshold(0.001, 0.001, 0.03)}
+        rep = report(scopes={"impact": verdict(("impact",), 0.02, best),
+                             "indentation": verdict(("indentation",), 0.001, None),
+                             "impact+indentation": verdict(("impact", "indentation"),
+                                                           pooled_gap, best)},
+                     settings=settings, threshold=Threshold(0.03, 0.001, 2.0, 0.03, channels))
+        return [({"effects": {"cord_damage": {}}}, rep)]
+    pooled = blind.threshold_sweep(case("pooled"), [0.005, 0.015, 0.03]).set_index(
+        "gap_threshold")
+    per_channel = blind.threshold_sweep(case("per_channel"), [0.005, 0.015, 0.03]).set_index(
+        "gap_threshold")
     assert list(pooled.correct) == [1, 0, 0] and list(pooled.misses) == [0, 1, 1]
     assert list(per_channel.correct) == [1, 1, 0] and list(per_channel.misses) == [0, 0, 1]

@@ -5,28 +5,32 @@ error."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from test_gap_diagnose import GRID, NOMINAL, NUIS, forward, library, settings, trials_from
 
 from cordsim.gap import confirm
 from cordsim.gap.diagnose import diagnose
+from cordsim.gap.diagnosis import Diagnosis
 from cordsim.gap.fit import discretisation_key
-from cordsim.gap.report import public
 
 
 @pytest.fixture(scope="module")
 def damaged():
-    """A diagnosis of cord-damage data (softening 0.4), pellet I calibrating, II held out."""
+    """A diagnosis of cord-damage data (softening 0.4), pellet I calibrating, II held out, read
+    back from its JSON form as the workflow's confirmation reads it."""
     ems = library(["none", "cord_damage", "rate_extension"])
     trials = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
-    return trials, public(diagnose(trials, ems, settings()))
+    rep = diagnose(trials, ems, settings())
+    return trials, Diagnosis.from_dict(json.loads(json.dumps(rep.to_dict())))
 
 
 def test_run_points_are_the_fitted_values_over_the_fixed_nuisances(damaged):
     _, rep = damaged
-    assert rep["best_candidate"] == "cord_damage"
-    fitted = rep["fitted"]["cord_damage"]["values"]
+    assert rep.best_candidate == "cord_damage"
+    fitted = rep.fitted["cord_damage"].values
     point = confirm.run_point(rep, "candidate", "impact_II#1", {**NUIS, "extra": (2.0, 2.0)})
     assert point["extra"] == 2.0
     assert point["velocity_m_s"] == fitted["impact_II#1"]["velocity_m_s"]

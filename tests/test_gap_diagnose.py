@@ -21,7 +21,8 @@ from scipy.interpolate import RBFInterpolator
 from cordsim.gap import emulator, space, stats
 from cordsim.gap import report as gap_report
 from cordsim.gap.decision import alternatives, case_weights, model_error, noise_floor, parsimonious
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
+from cordsim.gap.diagnose import diagnose, emulators_from_library
+from cordsim.gap.diagnosis import Alternative, Diagnosis, DiagnosisSettings, RankingRow
 from cordsim.gap.fit import Predictor, discretisation_key, fit_model, model_for
 from cordsim.gap.library import Case
 from cordsim.gap.trials import Trial
@@ -84,6 +85,15 @@ def settings():
 
 
 NOMINAL = {"friction": 0.1, "velocity_m_s": 4.5, "cord_scale": 1.0}
+
+
+def ranking_row(model: str, bic: float = 0.0, resolved: bool = True, **fields) -> RankingRow:
+    """A ranking row of ``model`` with ``bic``, ``resolved`` and ``fields``; zeros elsewhere."""
+    zeros = {"k": 0, "loglik": 0.0, "n_eff": 0.0, "delta_bic": 0.0, "parameters": {},
+             "discretisation": {}, "specimens": {}, "identifiability": {},
+             "calibration_rel_rms": 0.0, "emulator_error": 0.0, "log_evidence": 0.0,
+             "probability": 0.0}
+    return RankingRow(model=model, bic=bic, resolved=resolved, **{**zeros, **fields})
 
 
 def test_emulator_reproduces_the_analytic_model_off_design():
@@ -175,33 +185,48 @@ def test_diagnosis_finds_the_true_effect_and_its_value(ems):
     rng = np.random.default_rng(0)
     truth = {**NOMINAL, "cord_damage.softening": 0.4}
     rep = diagnose(trials_from(truth, rng), ems, settings())
-    assert rep["cause"] == "cord_damage", rep["cause_reason"]
-    top = rep["ranking"][0]
-    assert top["model"] == "cord_damage"
-    assert top["parameters"]["cord_damage.softening"] == pytest.approx(0.4, abs=0.05)
-    ident = top["identifiability"]
-    assert ident["cord_damage.softening"]["identifiable"]
-    assert not ident["cord_damage.energy_scale_Pa"]["identifiable"]
-    assert (ident["cord_damage.beta"]["rel_std_error"]
-            > 20 * ident["cord_damage.softening"]["rel_std_error"])
-    s = rep["shrinkage"]
-    assert (s["after"]["held_out"]["total_rel_rms"]
-            < 0.5 * s["before"]["held_out"]["total_rel_rms"])
+    assert rep.cause == "cord_damage", rep.cause_reason
+    top = rep.ranking[0]
+    assert top.model == "cord_damage"
+    assert top.parameters["cord_damage.softening"] == pytest.approx(0.4, abs=0.05)
+    ident = top.identifiability
+    assert ident["cord_damage.softening"].identifiable
+    assert not ident["cord_damage.energy_scale_Pa"].identifiable
+    assert (ident["cord_damage.beta"].rel_std_error
+            > 20 * ident["cord_damage.softening"].rel_std_error)
+    s = rep.shrinkage
+    assert s.after.held_out.total_rel_rms < 0.5 * s.before.held_out.total_rel_rms
     # where: the gap is in the unloading, not the loading
-    phases = rep["where"]["channels"]["impact"]["phases"]
-    assert phases["unloading"]["share"] > phases["loading"]["share"]
+    phases = rep.where.channels["impact"].phases
+    assert phases["unloading"].share > phases["loading"].share
     # rate_extension shortens the loading instead: no alternative to the named cause
-    assert rep["alternatives"] == []
+    assert rep.alternatives == ()
     assert "not told apart" not in gap_report.markdown(rep)
-    rep["alternatives"] = [{"model": "rate_extension", "delta_bic": 3.0, "resolved": True}]
+    rep = dataclasses.replace(rep, alternatives=(Alternative("rate_extension", 3.0, True),))
     assert ("not told apart from it by these data: `rate_extension` (delta BIC +3.0, resolves "
             "the gap)") in gap_report.markdown(rep)
+
+
+def test_the_json_form_reads_back_as_the_same_report(ems, tmp_path):
+    """gap_report.json read back (what the workflow's scoring and confirmation read) is the
+    report less its curves: the same JSON form and the same Markdown, for a report with
+    held-out cases and one without."""
+    trials = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
+    for s in (settings(), dataclasses.replace(settings(), calibration=("impact_I", "impact_II"))):
+        rep = diagnose(trials, ems, s)
+        gap_report.write(rep, tmp_path)
+        back = gap_report.read(tmp_path / "gap_report.json")
+        assert back.curves is None and back == rep
+        assert json.dumps(back.to_dict(), sort_keys=True) == json.dumps(rep.to_dict(),
+                                                                        sort_keys=True)
+        assert gap_report.markdown(back) == (tmp_path / "gap_report.md").read_text()
+        assert back == Diagnosis.from_dict(json.loads(json.dumps(rep.to_dict())))
 
 
 def test_no_gap_gives_none(ems):
     """Baseline data (nominal nuisances): cause none."""
     rep = diagnose(trials_from(NOMINAL, np.random.default_rng(1)), ems, settings())
-    assert rep["cause"] == "none", rep["cause_reason"]
+    assert rep.cause == "none", rep.cause_reason
 
 
 def test_an_effect_outside_the_list_is_unexplained(ems):
@@ -211,7 +236,7 @@ def test_an_effect_outside_the_list_is_unexplained(ems):
     trials = [Trial(t.case, t.trial, t.x, 1.3 * t.y, t.source)
               for t in trials_from(NOMINAL, rng)]
     rep = diagnose(trials, ems, settings())
-    assert rep["cause"] == "unexplained", rep["cause_reason"]
+    assert rep.cause == "unexplained", rep.cause_reason
 
 
 def test_bad_settings_name_the_key():
@@ -245,8 +270,8 @@ def test_held_out_cases_get_their_own_specimen_nuisances(ems):
     data += [t for t in trials_from({**NOMINAL, "velocity_m_s": 4.3}, rng)
              if t.case.key == "impact_II"]
     rep = diagnose(data, ems, settings())
-    assert rep["cause"] == "none", rep["cause_reason"]
-    assert rep["shrinkage"]["before"]["held_out"]["total_rel_rms"] < 0.01
+    assert rep.cause == "none", rep.cause_reason
+    assert rep.shrinkage.before.held_out.total_rel_rms < 0.01
 
 
 def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect():
@@ -282,18 +307,17 @@ def test_the_discretisation_mode_keeps_a_coarse_library_from_inventing_an_effect
     without = {k: v for k, v in with_mode.items() if k[0] != "refined"}
     converged = trials_from(NOMINAL, np.random.default_rng(1))
     rep = diagnose(converged, without, settings())
-    assert rep["cause"] != "none"
-    assert rep["shrinkage"]["before"]["calibration"]["total_rel_rms"] > 0.02
+    assert rep.cause != "none"
+    assert rep.shrinkage.before.calibration.total_rel_rms > 0.02
     rep = diagnose(converged, with_mode, settings())
-    assert rep["cause"] == "none", rep["cause_reason"]
-    base = next(r for r in rep["ranking"] if r["model"] == "none")
-    assert base["discretisation"][discretisation_key("impact")] == pytest.approx(1.8, abs=0.05)
+    assert rep.cause == "none", rep.cause_reason
+    base = next(r for r in rep.ranking if r.model == "none")
+    assert base.discretisation[discretisation_key("impact")] == pytest.approx(1.8, abs=0.05)
     damaged = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(damaged, with_mode, settings())
-    assert rep["cause"] == "cord_damage", rep["cause_reason"]
-    assert rep["ranking"][0]["parameters"]["cord_damage.softening"] == pytest.approx(0.4,
-                                                                                     abs=0.05)
-    assert rep["shrinkage"]["after"]["held_out"]["total_rel_rms"] < 0.01
+    assert rep.cause == "cord_damage", rep.cause_reason
+    assert rep.ranking[0].parameters["cord_damage.softening"] == pytest.approx(0.4, abs=0.05)
+    assert rep.shrinkage.after.held_out.total_rel_rms < 0.01
 
 
 def test_each_channel_has_its_own_discretisation_amplitude():
@@ -348,11 +372,10 @@ def test_a_model_has_only_the_parameters_its_data_can_see(ems):
 
     data = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(data, both, settings())
-    for row in rep["ranking"]:
-        assert a_ind not in row["discretisation"] and a_ind not in row["identifiability"], \
-            row["model"]
-        assert a_imp in row["discretisation"], row["model"]
-    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    for row in rep.ranking:
+        assert a_ind not in row.discretisation and a_ind not in row.identifiability, row.model
+        assert a_imp in row.discretisation, row.model
+    assert rep.cause == "cord_damage", rep.cause_reason
 
 
 def test_noisy_data_need_a_gap_above_their_own_noise(ems):
@@ -367,12 +390,12 @@ def test_noisy_data_need_a_gap_above_their_own_noise(ems):
     true_rel = 100e-6 / max(float(np.max(np.abs(t.y))) for t in cal)
     strict = dataclasses.replace(settings(), gap_threshold=0.005)
     rep = diagnose(data, ems, strict)
-    assert rep["shrinkage"]["before"]["calibration"]["total_rel_rms"] > 0.01
-    assert rep["cause"] != "none"
-    assert rep["threshold"]["noise_floor"] == pytest.approx(true_rel, rel=0.4)
+    assert rep.shrinkage.before.calibration.total_rel_rms > 0.01
+    assert rep.cause != "none"
+    assert rep.threshold.noise_floor == pytest.approx(true_rel, rel=0.4)
     rep = diagnose(data, ems, dataclasses.replace(strict, noise_multiple=2.0))
-    assert rep["threshold"]["applied"] == pytest.approx(2.0 * rep["threshold"]["noise_floor"])
-    assert rep["cause"] == "none", rep["cause_reason"]
+    assert rep.threshold.applied == pytest.approx(2.0 * rep.threshold.noise_floor)
+    assert rep.cause == "none", rep.cause_reason
 
 
 def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(ems):
@@ -390,11 +413,11 @@ def test_a_candidate_is_named_only_when_it_removes_more_than_its_emulator_error(
                 "rate_extension/impact_I": {"loo_rms_rel": None, "rms_rel": 0.02}}
     data = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(data, ems, settings(), checks(0.01))
-    assert rep["cause"] == "cord_damage", rep["cause_reason"]
+    assert rep.cause == "cord_damage", rep.cause_reason
     rep = diagnose(data, ems, settings(), checks(0.5))
-    assert rep["cause"] == "unexplained", rep["cause_reason"]
-    row = next(r for r in rep["ranking"] if r["model"] == "cord_damage")
-    assert row["emulator_error"] == 0.5 and not row["resolved"]
+    assert rep.cause == "unexplained", rep.cause_reason
+    row = next(r for r in rep.ranking if r.model == "cord_damage")
+    assert row.emulator_error == 0.5 and not row.resolved
     assert model_error("cord_damage+rate_extension", {"impact_I": 1.0}, checks(0.03)) == \
         pytest.approx(np.hypot(0.03, 0.02))
     assert model_error("none", {"impact_I": 1.0}, checks(0.03)) == 0.0
@@ -425,10 +448,10 @@ def test_the_gap_weights_channels_equally_however_densely_they_are_sampled():
             level / np.sqrt(2.0), rel=1e-6)
         res = {trials[0].name: np.full(31, 0.02), trials[1].name: np.zeros(n_ind)}
         g = gap_split(trials, res, 0.6)
-        assert g["total_rel_rms"] == pytest.approx(0.02 / np.sqrt(2.0))
-        assert g["channels"]["impact"]["share"] == pytest.approx(1.0)
-        assert g["channels"]["impact"]["rel_rms"] == pytest.approx(0.02)
-        assert g["channels"]["indentation"]["share"] == 0.0
+        assert g.total_rel_rms == pytest.approx(0.02 / np.sqrt(2.0))
+        assert g.channels["impact"].share == pytest.approx(1.0)
+        assert g.channels["impact"].rel_rms == pytest.approx(0.02)
+        assert g.channels["indentation"].share == 0.0
         assert case_weights(trials, res) == {"impact_I": 0.5, "indentation_r50": 0.5}
     second = Trial(Case.from_key("impact_II"), "1", trials[0].x[:10], trials[0].y[:10], "virtual")
     res[second.name] = np.zeros(10)
@@ -439,28 +462,25 @@ def test_the_gap_weights_channels_equally_however_densely_they_are_sampled():
 def test_alternatives_are_the_single_candidates_within_the_bic_margin():
     """Named c (BIC -48): b within 10 (-40) and a below it (-50, unresolved) are alternatives,
     best first, with their BIC differences; pairs, the baseline and d (-30) are not."""
-    def row(model, bic, resolved=True):
-        return {"model": model, "bic": bic, "resolved": resolved}
+    row = ranking_row
     rows = [row("a", -50.0, resolved=False), row("a+c", -49.0), row("c", -48.0),
             row("b", -40.0), row("d", -30.0), row("none", 0.0, resolved=False)]
     alts = alternatives("c", rows, 10.0)
-    assert alts == [{"model": "a", "delta_bic": -2.0, "resolved": False},
-                    {"model": "b", "delta_bic": 8.0, "resolved": True}]
+    assert alts == (Alternative("a", -2.0, False), Alternative("b", 8.0, True))
     assert alternatives("c", rows, 5.0) == alts[:1]
 
 
 def test_a_pair_must_beat_its_best_member_by_the_pair_margin():
     """The pair a+b is 4 BIC units better than a alone: with pair_margin 10 a is chosen, with 0
     (off) or 3 the pair; an unresolved member is never chosen, nor a model outside the pair."""
-    def row(model, bic, resolved=True):
-        return {"model": model, "bic": bic, "resolved": resolved}
+    row = ranking_row
     rows = [row("a+b", -50.0), row("c", -48.0), row("a", -46.0), row("b", -20.0)]
-    assert parsimonious(rows[0], rows, 10.0)["model"] == "a"
-    assert parsimonious(rows[0], rows, 3.0)["model"] == "a+b"
-    assert parsimonious(rows[0], rows, 0.0)["model"] == "a+b"
+    assert parsimonious(rows[0], rows, 10.0).model == "a"
+    assert parsimonious(rows[0], rows, 3.0).model == "a+b"
+    assert parsimonious(rows[0], rows, 0.0).model == "a+b"
     rows[2] = row("a", -46.0, resolved=False)
-    assert parsimonious(rows[0], rows, 10.0)["model"] == "a+b"
-    assert parsimonious(rows[1], rows, 10.0)["model"] == "c"
+    assert parsimonious(rows[0], rows, 10.0).model == "a+b"
+    assert parsimonious(rows[1], rows, 10.0).model == "c"
     assert parsimonious(None, rows, 10.0) is None
 
 
@@ -496,22 +516,22 @@ def test_per_channel_decision_reads_the_gap_where_it_lies():
                                candidates=("cord_damage",), pairs=False, n_starts=2,
                                gap_threshold=0.008)
     rep = diagnose(data, ems, pooled)
-    gaps = {ch: v["gap"] for ch, v in rep["threshold"]["channels"].items()}
+    gaps = {ch: v.gap for ch, v in rep.threshold.channels.items()}
     assert gaps["impact"] == pytest.approx(0.0097, abs=0.001)
     assert gaps["indentation"] == pytest.approx(0.0016, abs=0.0005)
-    assert rep["scopes"]["impact+indentation"]["gap"] == pytest.approx(
+    assert rep.scopes["impact+indentation"].gap == pytest.approx(
         np.sqrt((gaps["impact"] ** 2 + gaps["indentation"] ** 2) / 2), rel=1e-9)
-    assert rep["cause"] == "none", rep["cause_reason"]
+    assert rep.cause == "none", rep.cause_reason
     rep = diagnose(data, ems, dataclasses.replace(pooled, gap_decision="per_channel"))
-    assert rep["cause"] == "cord_damage", rep["cause_reason"]
-    assert rep["decision_channels"] == ["impact"]
-    assert rep["scopes"]["impact"]["gap"] == pytest.approx(gaps["impact"], rel=1e-9)
-    assert rep["ranking"][0]["calibration_rel_rms"] < 0.35 * gaps["impact"]
+    assert rep.cause == "cord_damage", rep.cause_reason
+    assert rep.decision_channels == ("impact",)
+    assert rep.scopes["impact"].gap == pytest.approx(gaps["impact"], rel=1e-9)
+    assert rep.ranking[0].calibration_rel_rms < 0.35 * gaps["impact"]
     impact_only = [t for t in data if t.case.channel == "impact"]
     one = dataclasses.replace(pooled, calibration=("impact_I",))
     a, b = (diagnose(impact_only, ems, dataclasses.replace(one, gap_decision=d))
             for d in ("pooled", "per_channel"))
-    assert a["cause"] == b["cause"] and a["ranking"] == b["ranking"]
+    assert a.cause == b.cause and a.ranking == b.ranking
 
 
 def test_the_report_gives_the_papers_numbers_before_and_after(ems):
@@ -524,18 +544,19 @@ def test_the_report_gives_the_papers_numbers_before_and_after(ems):
     text = gap_report.markdown(rep).split("## In the paper's terms (baseline -> cord_damage")[1]
     rows = [ln for ln in text.splitlines() if ln.startswith("| impact_")]
     assert [r.split(" | ")[0] for r in rows] == ["| impact_I", "| impact_II"]
-    b, a = rep["where"]["cases"]["impact_II"], rep["after"]["cases"]["impact_II"]
-    exp = b["unloading_duration_experiment_s"]
-    ci_b, ci_a = b["ci95"], a["ci95"]
+    b, a = rep.where.cases["impact_II"], rep.after.cases["impact_II"]
+    exp = b.mean.durations.unloading_experiment_s
+    ci_b, ci_a = b.ci95, a.ci95
     cells = rows[1].split(" | ")
-    assert cells[1] == "2"
-    assert cells[2] == f"{1e3 * exp:.2f} +- {1e3 * ci_b['unloading_duration_experiment_s']:.2f}"
-    assert cells[4] == (f"{1e3 * a['unloading_duration_model_s']:.2f} +- "
-                        f"{1e3 * ci_a['unloading_duration_model_s']:.2f} "
-                        f"({100 * a['unloading_duration_model_s'] / exp:.0f}%)")
-    assert cells[5] == f"{1e3 * b['peak_experiment']:.3f} +- {1e3 * ci_b['peak_experiment']:.3f}"
+    assert cells[1] == "2" and b.n_trials == 2
+    assert cells[2] == f"{1e3 * exp:.2f} +- {1e3 * ci_b.durations.unloading_experiment_s:.2f}"
+    model = a.mean.durations.unloading_model_s
+    assert cells[4] == (f"{1e3 * model:.2f} +- {1e3 * ci_a.durations.unloading_model_s:.2f} "
+                        f"({100 * model / exp:.0f}%)")
+    assert cells[5] == (f"{1e3 * b.mean.peak_experiment:.3f} +- "
+                        f"{1e3 * ci_b.peak_experiment:.3f}")
     # the two trials differ only by their noise: the experiment's peak interval is of its size
-    assert 0 < ci_b["peak_experiment"] < 1e-4
+    assert 0 < ci_b.peak_experiment < 1e-4
 
 
 def test_mean_interval_is_students_t_over_the_finite_values():

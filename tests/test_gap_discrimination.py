@@ -11,7 +11,7 @@ import pytest
 from test_gap_diagnose import library
 
 from cordsim.gap import discrimination as disc
-from cordsim.gap.diagnose import DiagnosisSettings
+from cordsim.gap.diagnosis import DiagnosisSettings
 
 
 @pytest.fixture(scope="module")

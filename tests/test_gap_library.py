@@ -18,7 +18,8 @@ import pytest
 from numba import set_num_threads
 
 from cordsim.gap import emulator, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.diagnose import diagnose
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.library import Case, grid, load_runs, plan, run_case, scaled_mesh
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
@@ -164,8 +165,8 @@ def test_virtual_experiment_diagnoses_without_reading_its_truth(runs, mesh, tmp_
                                               g["x"], g["points"], g["Y"])}
     rep = diagnose(trials, ems, DiagnosisSettings(calibration=("impact_I",), candidates=(),
                                                   pairs=False, n_starts=1))
-    assert rep["cause"] == "none", rep["cause_reason"]
-    assert rep["data_source"] == "virtual"
+    assert rep.cause == "none", rep.cause_reason
+    assert rep.data_source == "virtual"
 
 
 def test_indentation_case_gives_force_on_the_compression_grid():

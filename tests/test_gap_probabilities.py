@@ -10,10 +10,11 @@ import math
 import numpy as np
 import pytest
 from scipy import integrate
-from test_gap_diagnose import NOMINAL, library, trials_from
+from test_gap_diagnose import NOMINAL, library, ranking_row, trials_from
 
 from cordsim.gap import answer, blind, emulator_benchmark, evidence
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.diagnose import diagnose
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.library import Case
 from cordsim.gap.space import Dimension
 
@@ -133,7 +134,7 @@ def test_a_named_cause_must_explain_the_held_out_gap_too(held, named):
     already within the threshold (0.004) cannot fail it."""
     got = answer.decide_answer(
         "cord_damage", "", 0.05, 0.005, {"none": 0.0, "cord_damage": 1.0},
-        {"cord_damage": {"resolved": True, "calibration_rel_rms": 0.004}}, lambda m: held,
+        {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.004)}, lambda m: held,
         name_probability=0.9, residual_fraction=0.35)
     assert (got.label == "cord_damage") is named, got.reason
     if not named:
@@ -145,11 +146,11 @@ def test_a_clear_single_mechanism_is_named(ems_with_twin):
     the loading instead): the answer is cord_damage with P > 0.9, as the point decision."""
     trials = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(trials, ems_with_twin, _settings(("cord_damage", "rate_extension")))
-    assert rep["cause"] == "cord_damage"
-    assert rep["answer"] == "cord_damage" and rep["answer_kind"] == "single"
-    assert rep["probability"] > 0.9
-    assert sum(rep["model_probabilities"].values()) == pytest.approx(1.0, abs=1e-12)
-    assert rep["mechanism_probabilities"]["cord_damage"] == pytest.approx(rep["probability"])
+    assert rep.cause == "cord_damage"
+    assert rep.answer.label == "cord_damage" and rep.answer.kind == "single"
+    assert rep.answer.probability > 0.9
+    assert sum(rep.model_probabilities.values()) == pytest.approx(1.0, abs=1e-12)
+    assert rep.mechanism_probabilities["cord_damage"] == pytest.approx(rep.answer.probability)
 
 
 def test_two_indistinguishable_mechanisms_give_a_set(ems_with_twin):
@@ -157,9 +158,10 @@ def test_two_indistinguishable_mechanisms_give_a_set(ems_with_twin):
     half), the answer is the set of both with P > 0.9, and the report says what it means."""
     trials = trials_from({**NOMINAL, "cord_damage.softening": 0.4}, np.random.default_rng(0))
     rep = diagnose(trials, ems_with_twin, _settings(("cord_damage", "pia_failure")))
-    assert rep["answer"] == "cord_damage|pia_failure" and rep["answer_kind"] == "set"
-    p = rep["mechanism_probabilities"]
-    assert max(p.values()) < 0.9 and rep["probability"] > 0.9
+    assert rep.answer.label == "cord_damage|pia_failure" and rep.answer.kind == "set"
+    assert rep.answer.members == ("cord_damage", "pia_failure")
+    p = rep.mechanism_probabilities
+    assert max(p.values()) < 0.9 and rep.answer.probability > 0.9
     from cordsim.gap import report as gap_report
     md = gap_report.markdown(rep)
     assert "**Answer: `cord_damage|pia_failure`**" in md

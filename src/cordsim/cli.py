@@ -218,7 +218,7 @@ def _cmd_diagnose(args: argparse.Namespace) -> int:
     rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
                                 pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
                                 pipeline.emulator_options(cfg["gap"]["library"]))
-    print(f"cause: {rep['cause']} ({rep['cause_reason']}); report in {args.out}")
+    print(f"cause: {rep.cause} ({rep.cause_reason}); report in {args.out}")
     return 0
 
 

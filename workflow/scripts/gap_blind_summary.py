@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 from cordsim.gap import benchmark, blind
+from cordsim.gap import report as gap_report
 from cordsim.io import save_figure, script_logging, write_csv
 
 log = script_logging(snakemake.log[0])
@@ -19,8 +20,9 @@ rows, pairs, bench = [], [], []
 for name, rep_path, truth_path, fe_path in zip(snakemake.params.cases, snakemake.input.reports,
                                                snakemake.input.truths,
                                                snakemake.input.confirmations):
-    with open(rep_path) as fh, open(truth_path) as ft, open(fe_path) as fc:
-        truth, report, confirmation = json.load(ft), json.load(fh), json.load(fc)
+    with open(truth_path) as ft, open(fe_path) as fc:
+        truth, confirmation = json.load(ft), json.load(fc)
+    report = gap_report.read(rep_path)
     rows.append(blind.score_case(name, truth, report, confirmation))
     pairs.append((truth, report))
     bench.append({**benchmark.score(name, truth["effects"], truth.get("oracle_snr", math.nan),

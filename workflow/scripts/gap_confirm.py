@@ -1,9 +1,9 @@
 """A blind diagnosis's gap before and after from finite-element runs at the fitted values
 (cordsim.gap.confirm): results/gap/blind/<case>/report/fe_confirmation.json."""
 
-import json
 from pathlib import Path
 
+from cordsim.gap import report as gap_report
 from cordsim.gap.confirm import confirmation
 from cordsim.gap.diagnose import emulators_from_library
 from cordsim.gap.pipeline import read_library
@@ -13,8 +13,7 @@ from cordsim.io import read_netcdf, script_logging, write_json
 
 log = script_logging(snakemake.log[0])
 p = snakemake.params
-with open(snakemake.input.report) as fh:
-    report = json.load(fh)
+report = gap_report.read(snakemake.input.report)
 curves = {}
 for f in snakemake.input.runs:  # <role>__<case>__<trial>.nc: the run of trial <case>#<trial>
     role, case, trial = Path(f).stem.split("__")

@@ -1,10 +1,9 @@
 """One finite-element run of a blind diagnosis's baseline or best candidate at its fitted values
 for one trial (cordsim.gap.confirm): results/gap/blind/<case>/confirm/<role>__<case>__<trial>.nc."""
 
-import json
-
 import numba
 
+from cordsim.gap import report as gap_report
 from cordsim.gap.confirm import model_of, run_point
 from cordsim.gap.library import Case, run_case
 from cordsim.gap.space import nuisance_bounds
@@ -14,8 +13,7 @@ from cordsim.mesh import load
 log = script_logging(snakemake.log[0])
 numba.set_num_threads(snakemake.threads)
 p, w = snakemake.params, snakemake.wildcards
-with open(snakemake.input.report) as fh:
-    report = json.load(fh)
+report = gap_report.read(snakemake.input.report)
 trial = f"{w.case}#{w.trial}"
 point = run_point(report, w.role, trial, nuisance_bounds(p.nuisance))
 ds = run_case(Case.from_key(w.case), load(snakemake.input.mesh), p.materials, point, p.impact,

@@ -1,7 +1,7 @@
 """Which candidates the library's cases tell apart, and which added case would:
 results/tables/gap_discrimination.csv and gap_recommendation.csv (cordsim.gap.discrimination)."""
 
-from cordsim.gap.diagnose import DiagnosisSettings
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.discrimination import from_library
 from cordsim.gap.pipeline import read_library
 from cordsim.gap.space import nuisance_bounds

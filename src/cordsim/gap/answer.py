@@ -28,9 +28,13 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from cordsim.gap.fit import model_for
 from cordsim.gap.space import BASELINE
+
+if TYPE_CHECKING:  # cordsim.gap.diagnosis imports this module: a Diagnosis holds an Answer
+    from cordsim.gap.diagnosis import RankingRow
 
 UNEXPLAINED = "unexplained"
 #: separates the members of a set answer (``cord_damage|pia_failure``)
@@ -98,9 +102,17 @@ def label(kind: str, members: tuple[str, ...]) -> str:
     return (SET_SEPARATOR if kind == "set" else "+").join(sorted(members))
 
 
+def members_of(answer_label: str, kind: str) -> tuple[str, ...]:
+    """The mechanisms of an answer from its label and kind (:func:`label` read back): none for
+    ``none`` and ``unexplained``."""
+    if kind in ("none", UNEXPLAINED):
+        return ()
+    return tuple(answer_label.split(SET_SEPARATOR if kind == "set" else "+"))
+
+
 def decide_answer(point_cause: str, point_reason: str, gap: float, threshold: float,
                   model_probabilities: Mapping[str, float],
-                  rows: Mapping[str, Mapping[str, object]],
+                  rows: Mapping[str, RankingRow],
                   held_gaps: Callable[[str], tuple[float, float] | None],
                   name_probability: float, residual_fraction: float) -> Answer:
     """The answer from the point decision's cause and reason (its ``none`` stands), the
@@ -118,10 +130,10 @@ def decide_answer(point_cause: str, point_reason: str, gap: float, threshold: fl
     kind, members, prob, model = found
     name = label(kind, members)
     row = rows[model]
-    if not row["resolved"]:
+    if not row.resolved:
         why = f"its model {model} removes no more of the gap than its emulator's error"
-    elif row["calibration_rel_rms"] > max(threshold, residual_fraction * gap):
-        why = (f"its model {model} leaves {row['calibration_rel_rms']:.4f} of {gap:.4f} (more "
+    elif row.calibration_rel_rms > max(threshold, residual_fraction * gap):
+        why = (f"its model {model} leaves {row.calibration_rel_rms:.4f} of {gap:.4f} (more "
                f"than residual_fraction {residual_fraction} and threshold {threshold:.4f})")
     elif ((held := held_gaps(model)) is not None
           and held[1] > max(threshold, residual_fraction * held[0])):
@@ -131,10 +143,10 @@ def decide_answer(point_cause: str, point_reason: str, gap: float, threshold: fl
     else:
         return Answer(name, members, kind, prob, model,
                       f"P = {prob:.3f} > name_probability {name_probability}; calibration gap "
-                      f"{gap:.4f} -> {row['calibration_rel_rms']:.4f} with {model}")
+                      f"{gap:.4f} -> {row.calibration_rel_rms:.4f} with {model}")
     return Answer(UNEXPLAINED, (), "unexplained", None, None,
                   f"{name} (P = {prob:.3f}) is supported, but {why}")
 
 
 __all__ = ["SET_SEPARATOR", "UNEXPLAINED", "Answer", "decide_answer", "label",
-           "mechanism_probabilities", "set_probability", "supported"]
+           "mechanism_probabilities", "members_of", "set_probability", "supported"]

@@ -41,6 +41,7 @@ import pandas as pd  # noqa: E402
 
 from cordsim.gap.answer import SET_SEPARATOR, UNEXPLAINED  # noqa: E402
 from cordsim.gap.blind import plot_confusion, wrong_single  # noqa: E402
+from cordsim.gap.diagnosis import Diagnosis  # noqa: E402
 from cordsim.gap.effects import CANDIDATES  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 
@@ -101,19 +102,18 @@ def outcome(expected: str, answer: str) -> str:
     return "partial" if truth & named else "wrong"
 
 
-def score(case: str, effects: Mapping[str, Any], snr: float, report: Mapping[str, Any],
+def score(case: str, effects: Mapping[str, Any], snr: float, report: Diagnosis,
           source: str) -> dict[str, Any]:
     """One contract row of a diagnosed case, with each candidate's stated probability
     (``p_<candidate>``) for the calibration."""
     expected = expected_answer(effects, snr)
-    answer = report["answer"]
-    prob = report.get("probability")
+    answer, prob = report.answer.label, report.answer.probability
     row = {"case": case, "truth": truth_label(effects), "snr": float(snr),
            "expected": expected, "answer": answer,
            "probability": np.nan if prob is None else float(prob),
            "outcome": outcome(expected, answer), "wrong_single": wrong_single(effects, answer),
            "source": source}
-    for a, p in report.get("mechanism_probabilities", {}).items():
+    for a, p in report.mechanism_probabilities.items():
         row[f"p_{a}"] = float(p)
     return row
 

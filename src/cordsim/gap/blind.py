@@ -28,6 +28,7 @@ import pandas as pd  # noqa: E402
 
 from cordsim.gap.answer import SET_SEPARATOR, UNEXPLAINED  # noqa: E402
 from cordsim.gap.decision import judge  # noqa: E402
+from cordsim.gap.diagnosis import Diagnosis  # noqa: E402
 from cordsim.gap.effects import CANDIDATES, OUTSIDE  # noqa: E402
 from cordsim.gap.space import BASELINE  # noqa: E402
 
@@ -48,21 +49,23 @@ def _pair(name: str) -> str:
     return "+".join(sorted(name.split("+"))) if name not in (BASELINE, "unexplained") else name
 
 
-def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any],
+def score_case(name: str, truth: Mapping[str, Any], report: Diagnosis,
                confirmation: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """One row of the suite's table; with the finite-element ``confirmation`` of its
     diagnosis (:func:`cordsim.gap.confirm.confirmation`) also the gaps from those runs
     (``fe_*``) and the held-out shrinkage they give."""
     cls, expected = truth_class(truth["effects"])
-    cause = _pair(report["cause"])
+    cause = _pair(report.cause)
     outcome = point_outcome(cls, expected, cause)
-    s = report["shrinkage"]
+    before, after = report.shrinkage.before, report.shrinkage.after
     row = {"case": name, "truth_class": cls, "truth": truth["label"], "expected": expected,
-           "cause": cause, "best_candidate": _pair(report["best_candidate"]), "outcome": outcome,
-           "gap_calibration_before": s["before"]["calibration"]["total_rel_rms"],
-           "gap_calibration_after": s["after"]["calibration"]["total_rel_rms"],
-           "gap_held_out_before": s["before"].get("held_out", {}).get("total_rel_rms", np.nan),
-           "gap_held_out_after": s["after"].get("held_out", {}).get("total_rel_rms", np.nan),
+           "cause": cause, "best_candidate": _pair(report.best_candidate), "outcome": outcome,
+           "gap_calibration_before": before.calibration.total_rel_rms,
+           "gap_calibration_after": after.calibration.total_rel_rms,
+           "gap_held_out_before": np.nan if before.held_out is None
+           else before.held_out.total_rel_rms,
+           "gap_held_out_after": np.nan if after.held_out is None
+           else after.held_out.total_rel_rms,
            "source": "virtual"}
     if confirmation is not None:
         for part in ("calibration", "held_out"):
@@ -70,21 +73,21 @@ def score_case(name: str, truth: Mapping[str, Any], report: Mapping[str, Any],
             row[f"fe_gap_{part}_before"] = c.get("before", np.nan)
             row[f"fe_gap_{part}_after"] = c.get("after", np.nan)
         row["fe_held_out_shrinkage"] = confirmation.get("held_out", {}).get("shrinkage", np.nan)
-    if "answer" in report:
-        row.update({"answer": _pair(report["answer"]), "answer_probability": report["probability"],
-                    "answer_outcome": answer_outcome(cls, expected, report["answer"]),
-                    "wrong_single": wrong_single(truth["effects"], report["answer"])})
-    top = next((r for r in report["ranking"] if _pair(r["model"]) == expected), None)
+    answer = report.answer.label
+    row.update({"answer": _pair(answer), "answer_probability": report.answer.probability,
+                "answer_outcome": answer_outcome(cls, expected, answer),
+                "wrong_single": wrong_single(truth["effects"], answer)})
+    top = next((r for r in report.ranking if _pair(r.model) == expected), None)
     if top is not None:  # the fitted values of the true model against the truth
         errs = []
         for eff, vals in truth["effects"].items():
             for par, v in vals.items():
                 key = f"{eff}.{par}"
-                if key in top["parameters"]:
+                if key in top.parameters:
                     p = next(q for q in {**CANDIDATES, **OUTSIDE}[eff].parameters
                              if q.name == par)
-                    errs.append(abs(top["parameters"][key] - v) / (p.high - p.low))
-        row["true_model_delta_bic"] = top["delta_bic"]
+                    errs.append(abs(top.parameters[key] - v) / (p.high - p.low))
+        row["true_model_delta_bic"] = top.delta_bic
         row["param_error_rel_range_max"] = max(errs) if errs else np.nan
     return row
 
@@ -114,7 +117,7 @@ def wrong_single(effects: Mapping[str, Any], answer: str) -> bool:
     return single and answer not in effects
 
 
-def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]],
+def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Diagnosis]],
                     thresholds: Sequence[float]) -> pd.DataFrame:
     """Per ``gap_threshold`` in ``thresholds``, the suite's outcome counts had the diagnoses used
     it ((truth, report) pairs; each report's other thresholds kept, its noise floor times
@@ -127,7 +130,7 @@ def threshold_sweep(cases: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]]
         count = {"correct": 0, "partial": 0, "wrong": 0, "false_findings": 0, "misses": 0}
         for truth, rep in cases:
             cls, expected = truth_class(truth["effects"])
-            cause, _, _ = judge(rep["scopes"], rep["threshold"]["channels"], th, rep["settings"])
+            cause, _, _ = judge(rep.scopes, rep.threshold.channels, th, rep.settings)
             count[point_outcome(cls, expected, _pair(cause))] += 1
             count["false_findings"] += cls == "none" and cause != BASELINE
             count["misses"] += cls != "none" and cause == BASELINE

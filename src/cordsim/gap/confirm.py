@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from cordsim.gap import space
+from cordsim.gap.diagnosis import Diagnosis
 from cordsim.gap.emulator import Emulator
 from cordsim.gap.fit import discretisation_key, residuals
 from cordsim.gap.library import Case
@@ -32,27 +33,26 @@ from cordsim.gap.where import gap_split
 ROLES = ("baseline", "candidate")
 
 
-def model_of(report: Mapping[str, Any], role: str) -> str:
+def model_of(report: Diagnosis, role: str) -> str:
     """The model a role stands for in ``report``."""
     if role not in ROLES:
         raise ValueError(f"role = {role!r}; allowed: {', '.join(ROLES)}")
-    return space.BASELINE if role == "baseline" else report["best_candidate"]
+    return space.BASELINE if role == "baseline" else report.best_candidate
 
 
-def fitted_values(report: Mapping[str, Any], role: str, trial: str) -> dict[str, float]:
+def fitted_values(report: Diagnosis, role: str, trial: str) -> dict[str, float]:
     """The fitted values of the role's model for ``trial`` (by name, ``impact_I#1``: effect
     parameters, the specimen's nuisances and the discretisation amplitude, as the fit holds
     them)."""
     model = model_of(report, role)
-    try:
-        return dict(report["fitted"][model]["values"][trial])
-    except KeyError:
+    values = report.fitted[model].values if model in report.fitted else {}
+    if trial not in values:
         raise ValueError(f"the report has no fitted values of {model!r} for trial {trial!r} "
-                         f"(trials: {sorted(report['fitted'].get(model, {}).get('values', {}))})"
-                         ) from None
+                         f"(trials: {sorted(values)})")
+    return dict(values[trial])
 
 
-def run_point(report: Mapping[str, Any], role: str, trial: str,
+def run_point(report: Diagnosis, role: str, trial: str,
               nuisance: Mapping[str, tuple[float, float]]) -> dict[str, float]:
     """The library-run point (:func:`cordsim.gap.library.run_case`) of the role's model for
     ``trial``: its fitted effect parameters and nuisances over the nuisances' fixed values,
@@ -78,7 +78,7 @@ class _Run:
         return self.x, self.y
 
 
-def confirmation(trials: Sequence[Trial], report: Mapping[str, Any],
+def confirmation(trials: Sequence[Trial], report: Diagnosis,
                  curves: Mapping[tuple[str, str], tuple[np.ndarray, np.ndarray]],
                  modes: Mapping[str, Emulator], split_compression: float) -> dict[str, Any]:
     """The gap of the simulated baseline and best candidate (``curves``: (role, trial name) ->
@@ -86,24 +86,25 @@ def confirmation(trials: Sequence[Trial], report: Mapping[str, Any],
     on the calibration and the held-out trials, and the shrinkage, beside the emulated one."""
     res: dict[str, dict[str, np.ndarray]] = {}
     for role in ROLES:
-        taus = report["fitted"][model_of(report, role)]["taus"]
+        taus = report.fitted[model_of(report, role)].taus
         res[role] = {}
         for t in trials:
             run = _Run(*curves[(role, t.name)], modes.get(t.case.key))
             res[role].update(residuals(run, [t], {t.name: fitted_values(report, role, t.name)},
                                        taus))
-    out: dict[str, Any] = {"model": report["best_candidate"],
+    out: dict[str, Any] = {"model": report.best_candidate,
                            "source": "virtual (finite-element runs at the fitted values)"}
-    emulated = report["shrinkage"]
-    for part, keys in (("calibration", report["calibration_cases"]),
-                       ("held_out", report["held_out_cases"])):
+    s = report.shrinkage
+    for part, keys, emulated in (
+            ("calibration", report.calibration_cases, (s.before.calibration, s.after.calibration)),
+            ("held_out", report.held_out_cases, (s.before.held_out, s.after.held_out))):
         sel = [t for t in trials if t.case.key in keys]
         if not sel:
             continue
-        before, after = (gap_split(sel, res[role], split_compression)["total_rel_rms"]
+        before, after = (gap_split(sel, res[role], split_compression).total_rel_rms
                          for role in ROLES)
         out[part] = {"before": before, "after": after,
                      "shrinkage": 1.0 - after / before if before > 0 else float("nan"),
-                     "emulated_before": emulated["before"][part]["total_rel_rms"],
-                     "emulated_after": emulated["after"][part]["total_rel_rms"]}
+                     "emulated_before": emulated[0].total_rel_rms,
+                     "emulated_after": emulated[1].total_rel_rms}
     return out

@@ -3,7 +3,8 @@ from the data's own noise, each model's emulator error on the scale of the gap i
 against, the point decision (``none``, a cause, or ``unexplained``; per channel or pooled), the
 alternatives within a BIC margin, and every model's posterior probability from its evidence.
 The rules are stated in :mod:`cordsim.gap.diagnose`'s docstring; each function here is one of
-them, on plain numbers and ranking rows, so that a sweep or a benchmark can re-apply it."""
+them, on plain numbers and the report's parts (:mod:`cordsim.gap.diagnosis`), so that a sweep
+or a benchmark can re-apply it to a report."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ from typing import Any
 import numpy as np
 
 from cordsim.gap import evidence, space, stats
+from cordsim.gap.diagnosis import (Alternative, BestCandidate, ChannelThreshold, DiagnosisSettings,
+                                   RankingRow, ScopeVerdict)
 from cordsim.gap.fit import FitResult, model_for
 from cordsim.gap.trials import Trial
 from cordsim.gap.where import sample_weights
@@ -60,26 +63,25 @@ def effect_error(effect: str, case: str, checks: Mapping[str, Mapping[str, Any]]
     return c["loo_rms_rel"] if c.get("loo_rms_rel") is not None else c["rms_rel"]
 
 
-def parsimonious(best: Mapping[str, Any] | None, candidates: Sequence[Mapping[str, Any]],
-                  margin: float) -> Mapping[str, Any] | None:
+def parsimonious(best: RankingRow | None, candidates: Sequence[RankingRow], margin: float
+                 ) -> RankingRow | None:
     """``best``, or -- when it is a pair that beats its best resolved member by less than
     ``margin`` in BIC -- that member (0: off)."""
-    if best is None or margin <= 0 or "+" not in best["model"]:
+    if best is None or margin <= 0 or "+" not in best.model:
         return best
-    members = [r for r in candidates if r["model"] in best["model"].split("+") and r["resolved"]]
-    single = min(members, key=lambda r: r["bic"], default=None)
-    return single if single is not None and single["bic"] - best["bic"] < margin else best
+    members = [r for r in candidates if r.model in best.model.split("+") and r.resolved]
+    single = min(members, key=lambda r: r.bic, default=None)
+    return single if single is not None and single.bic - best.bic < margin else best
 
 
-def alternatives(chosen: str, ranking: Sequence[Mapping[str, Any]], margin: float
-                 ) -> list[dict[str, Any]]:
+def alternatives(chosen: str, ranking: Sequence[RankingRow], margin: float
+                 ) -> tuple[Alternative, ...]:
     """The single candidates other than ``chosen`` whose BIC is less than ``margin`` above its
     own, best first: model, BIC difference to ``chosen`` and whether it resolves the gap."""
-    ref = next(r["bic"] for r in ranking if r["model"] == chosen)
-    return [{"model": r["model"], "delta_bic": r["bic"] - ref, "resolved": r["resolved"]}
-            for r in ranking
-            if r["model"] not in (chosen, space.BASELINE) and "+" not in r["model"]
-            and r["bic"] - ref < margin]
+    ref = next(r.bic for r in ranking if r.model == chosen)
+    return tuple(Alternative(r.model, r.bic - ref, r.resolved) for r in ranking
+                 if r.model not in (chosen, space.BASELINE) and "+" not in r.model
+                 and r.bic - ref < margin)
 
 
 def model_error(name: str, weights: Mapping[str, float],
@@ -109,56 +111,58 @@ def case_weights(cal: Sequence[Trial], res: Mapping[str, np.ndarray]) -> dict[st
     return out
 
 
-def judge(verdicts: Mapping[str, Mapping[str, Any]], per_channel: Mapping[str, Mapping[str, float]],
-          gap_threshold: float, settings: Mapping[str, Any]) -> tuple[str, str, tuple[str, ...]]:
+def judge(verdicts: Mapping[str, ScopeVerdict], per_channel: Mapping[str, ChannelThreshold],
+          gap_threshold: float, settings: DiagnosisSettings
+          ) -> tuple[str, str, tuple[str, ...]]:
     """(cause, reason, the channels decided on) from a report's ``scopes`` (``verdicts``) and
     per-channel calibration gaps and noise floors: with ``gap_decision`` ``pooled`` the gap of
     all channels together decides; with ``per_channel`` only the channels whose own gap exceeds
     their own threshold (none of them: cause none), so that a channel without a gap does not
     dilute one in the other. ``settings``: the report's (noise_multiple, bic_margin,
-    residual_fraction, gap_decision); ``gap_threshold`` apart, so that a sweep can vary it."""
-    k = settings["noise_multiple"]
-    limit = {c: applied_threshold(gap_threshold, k, v["noise_floor"])
+    residual_fraction, gap_decision are read); ``gap_threshold`` apart, so that a sweep can vary
+    it."""
+    k = settings.noise_multiple
+    limit = {c: applied_threshold(gap_threshold, k, v.noise_floor)
              for c, v in per_channel.items()}
     scope = tuple(sorted(per_channel))
-    if settings["gap_decision"] == "per_channel":
-        scope = tuple(c for c in scope if per_channel[c]["gap"] > limit[c])
+    if settings.gap_decision == "per_channel":
+        scope = tuple(c for c in scope if per_channel[c].gap > limit[c])
         if not scope:
             return space.BASELINE, "no channel's calibration gap above its threshold: " + ", ".join(
-                f"{c} {v['gap']:.4f} <= {limit[c]:.4f}" for c, v in per_channel.items()), scope
+                f"{c} {v.gap:.4f} <= {limit[c]:.4f}" for c, v in per_channel.items()), scope
     v = verdicts["+".join(scope)]
-    cause, reason = decide(v["gap"], v["best"], v["held"],
-                           applied_threshold(gap_threshold, k, v["noise_floor"]),
-                           settings["bic_margin"], settings["residual_fraction"])
-    return cause, (f"{'+'.join(scope)}: {reason}" if settings["gap_decision"] == "per_channel"
+    cause, reason = decide(v.gap, v.best, v.held,
+                           applied_threshold(gap_threshold, k, v.noise_floor),
+                           settings.bic_margin, settings.residual_fraction)
+    return cause, (f"{'+'.join(scope)}: {reason}" if settings.gap_decision == "per_channel"
                    else reason), scope
 
 
-def decide(gap_before: float, best: Mapping[str, Any] | None,
+def decide(gap_before: float, best: BestCandidate | None,
            held: tuple[float, float] | None, gap_threshold: float, bic_margin: float,
            residual_fraction: float) -> tuple[str, str]:
-    """(cause, reason) from the baseline's calibration gap, the best resolved candidate's ranking
-    row (None: no candidate resolves the gap) and the held-out gaps (baseline, that candidate;
-    None without held-out cases): the rule of the module docstring (the thresholds are
-    :class:`DiagnosisSettings`' fields)."""
+    """(cause, reason) from the baseline's calibration gap, the best resolved candidate (None: no
+    candidate resolves the gap) and the held-out gaps (baseline, that candidate; None without
+    held-out cases): the rule of the module docstring (the thresholds are
+    :class:`~cordsim.gap.diagnosis.DiagnosisSettings`' fields)."""
     if gap_before <= gap_threshold:
         return space.BASELINE, f"calibration gap {gap_before:.4f} <= threshold {gap_threshold:.4f}"
     if best is None:
         return "unexplained", (f"calibration gap {gap_before:.4f}: no candidate removes more of it "
                                "than its emulator's error")
-    name = best["model"]
-    if best["delta_bic"] > -bic_margin:
-        return "unexplained", (f"best candidate {name}: delta BIC {best['delta_bic']:.1f} > "
+    name = best.model
+    if best.delta_bic > -bic_margin:
+        return "unexplained", (f"best candidate {name}: delta BIC {best.delta_bic:.1f} > "
                                f"-{bic_margin}")
-    if best["calibration_rel_rms"] > max(gap_threshold, residual_fraction * gap_before):
+    if best.calibration_rel_rms > max(gap_threshold, residual_fraction * gap_before):
         return "unexplained", (
-            f"best candidate {name} leaves {best['calibration_rel_rms']:.4f} of "
+            f"best candidate {name} leaves {best.calibration_rel_rms:.4f} of "
             f"{gap_before:.4f} (more than residual_fraction {residual_fraction} and "
             f"threshold {gap_threshold:.4f})")
     if held is not None and not held[1] < held[0]:
         return "unexplained", f"best candidate {name} does not shrink the held-out gap"
-    return name, (f"delta BIC {best['delta_bic']:.1f}, calibration gap {gap_before:.4f} -> "
-                  f"{best['calibration_rel_rms']:.4f}")
+    return name, (f"delta BIC {best.delta_bic:.1f}, calibration gap {gap_before:.4f} -> "
+                  f"{best.calibration_rel_rms:.4f}")
 
 
 def noise_level(trials: Sequence[Trial]) -> dict[str, float]:

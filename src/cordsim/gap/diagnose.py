@@ -1,7 +1,9 @@
 """The diagnosis: where the gap lies, which candidate explains it, and how far it shrinks.
 
 :func:`diagnose` takes trials (:mod:`cordsim.gap.trials`), the emulators of the library
-(:func:`emulators_from_library`) and the settings (``gap.diagnosis``) and returns the report:
+(:func:`emulators_from_library`) and the settings (``gap.diagnosis``,
+:class:`~cordsim.gap.diagnosis.DiagnosisSettings`) and returns the report
+(:class:`~cordsim.gap.diagnosis.Diagnosis`):
 
 * ``where``: the fitted baseline's misfit split by channel and phase (:mod:`cordsim.gap.where`)
   over all trials, with ratings, durations and peaks per case;
@@ -10,20 +12,21 @@
   sample size, the difference to the baseline and each parameter's identifiability;
 * ``cause``: ``none`` when the baseline's calibration misfit is within the threshold: the larger
   of ``gap_threshold`` (relative RMS; the resolution set by noise, discretisation and emulator
-  error) and ``noise_multiple`` times the data's own noise floor (:func:`~cordsim.gap.decision.noise_floor`: a model
-  cannot fit below the noise, so digitised curves noisier than the virtual ones are not read
-  as a gap by their noise alone); otherwise the best candidate by BIC among those that
-  *resolve* the gap -- remove more of it than ``emulator_margin`` times their emulator's
-  leave-one-out error, weighted over the calibration cases as the gap is (:func:`~cordsim.gap.decision.model_error`;
-  a fit through an emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat
+  error) and ``noise_multiple`` times the data's own noise floor
+  (:func:`~cordsim.gap.decision.noise_floor`: a model cannot fit below the noise, so digitised
+  curves noisier than the virtual ones are not read as a gap by their noise alone); otherwise
+  the best candidate by BIC among those that *resolve* the gap -- remove more of it than
+  ``emulator_margin`` times their emulator's leave-one-out error, weighted over the
+  calibration cases as the gap is (:func:`~cordsim.gap.decision.model_error`; a fit through an
+  emulator that is 3% wrong can "explain" any 2% gap; a pair must also beat
   its best resolved member by ``pair_margin``, else the member is the candidate) -- when it
   beats the baseline by ``bic_margin``, leaves at most ``residual_fraction`` of the calibration
   gap (or less than the threshold) and shrinks the held-out gap; else ``unexplained`` (the
   best candidate is still reported, as partial). With ``gap_decision: per_channel`` each
   channel's gap is held against its own threshold and all of this is read on the channels
-  above it only (:func:`~cordsim.gap.decision.judge`; every subset's inputs are in the report's ``scopes``), so
-  that a channel without a gap (an indentation curve that an impact effect does not move)
-  does not dilute the other's;
+  above it only (:func:`~cordsim.gap.decision.judge`; every subset's inputs are in the report's
+  ``scopes``), so that a channel without a gap (an indentation curve that an impact effect does
+  not move) does not dilute the other's;
 * ``answer``: the probability rule (:mod:`cordsim.gap.answer`): every model's Laplace evidence
   with the emulators' errors in the likelihood (:mod:`cordsim.gap.evidence`), the posterior
   ``model_probabilities`` (:mod:`cordsim.gap.decision`), each mechanism's presence probability
@@ -46,6 +49,12 @@
 Every model carries the library's discretisation mode where the library has one
 (:mod:`cordsim.gap.fit`), so the library mesh's own error is not read as a gap.
 
+The steps, in the order the trials pass through them: :func:`split_trials` (calibration and
+held-out trials), :func:`fit_models` (every model on the calibration trials; the held-out refits
+as a decision asks for them), :func:`read_scopes` (the ranking and the decision's inputs on each
+set of channels a decision may read), :func:`decide_cause` (the point decision),
+:func:`answer_of` (the probability rule) and :func:`assemble` (the report).
+
 The truth of a virtual experiment is never an input: only the trial files are.
 """
 
@@ -64,98 +73,24 @@ import xarray as xr
 
 from cordsim.analysis import until_return
 from cordsim.gap import emulator, space
-from cordsim.gap.answer import decide_answer, mechanism_probabilities
+from cordsim.gap.answer import Answer, decide_answer, mechanism_probabilities
 from cordsim.gap.decision import (alternatives, applied_threshold, case_weights, judge, model_error,
                                   model_probabilities, noise_floor, noise_level, parsimonious)
+from cordsim.gap.diagnosis import (BestCandidate, ChannelThreshold, Diagnosis, DiagnosisSettings,
+                                   Evaluation, FittedValues, ModelCases, ParameterIdentifiability,
+                                   RankingRow, ScopeVerdict, Shrinkage, Threshold, TrialCurves,
+                                   Where, check_setting)
 from cordsim.gap.fit import (FitResult, Predictor, fit_model, model_for, model_names,
                              refit_specimens)
 from cordsim.gap.library import Case, load_runs
+from cordsim.gap.space import BASELINE
 from cordsim.gap.trials import Trial
 from cordsim.gap.where import case_metrics, gap_split, model_at
 
 log = logging.getLogger(__name__)
 
-
-def _check(key: str, value: Any, ok: bool, allowed: str) -> None:
-    if not ok:
-        raise ValueError(f"gap.diagnosis.{key} = {value!r} is out of range; allowed: {allowed}")
-
-
-GAP_DECISIONS = ("pooled", "per_channel")
-
-
-@dataclass(frozen=True)
-class DiagnosisSettings:
-    """``gap.diagnosis`` in SI: calibration case keys, candidates, thresholds, fit controls."""
-
-    calibration: tuple[str, ...]
-    candidates: tuple[str, ...]
-    pairs: bool = True
-    tau_max: float = 0.5e-3
-    split_compression: float = 0.6
-    gap_threshold: float = 0.03
-    noise_multiple: float = 0.0
-    bic_margin: float = 10.0
-    residual_fraction: float = 0.35
-    emulator_margin: float = 1.0
-    pair_margin: float = 0.0
-    gap_decision: str = "pooled"
-    name_probability: float = 0.9
-    max_rel_se: float = 0.25
-    n_starts: int = 4
-    seed: int = 0
-    discretisation_amplitude: tuple[float, float] = (0.0, 3.0)
-    specimen_extrapolation: float = 0.25
-    velocity_sd: float = 0.05
-
-    def __post_init__(self) -> None:
-        _check("calibration", self.calibration, len(self.calibration) > 0, "at least one case")
-        for c in self.calibration:
-            Case.from_key(c)
-        for c in self.candidates:
-            space.effect_by_name(c)
-        _check("timing_offset_max_ms", self.tau_max * 1e3, 0 <= self.tau_max <= 5e-3, "[0, 5]")
-        _check("split_compression", self.split_compression, 0 < self.split_compression < 1,
-               "(0, 1)")
-        _check("gap_threshold", self.gap_threshold, 0 < self.gap_threshold < 1, "(0, 1)")
-        _check("noise_multiple", self.noise_multiple, 0 <= self.noise_multiple <= 10, "[0, 10]")
-        _check("bic_margin", self.bic_margin, self.bic_margin >= 0, ">= 0")
-        _check("residual_fraction", self.residual_fraction, 0 < self.residual_fraction <= 1,
-               "(0, 1]")
-        _check("max_rel_se", self.max_rel_se, 0 < self.max_rel_se <= 1, "(0, 1]")
-        _check("emulator_margin", self.emulator_margin, 0 <= self.emulator_margin <= 10,
-               "[0, 10]")
-        _check("pair_margin", self.pair_margin, self.pair_margin >= 0, ">= 0")
-        _check("gap_decision", self.gap_decision, self.gap_decision in GAP_DECISIONS,
-               f"{list(GAP_DECISIONS)}")
-        _check("name_probability", self.name_probability,
-               isinstance(self.name_probability, (int, float))
-               and 0.5 < self.name_probability < 1, "(0.5, 1)")
-        _check("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
-        _check("specimen_extrapolation", self.specimen_extrapolation,
-               0.0 <= self.specimen_extrapolation <= 1.0, "[0, 1]")
-        _check("velocity_sd_m_s", self.velocity_sd, 0.0 < self.velocity_sd <= 1.0, "(0, 1]")
-        amp = self.discretisation_amplitude
-        _check("discretisation_amplitude", list(amp),
-               len(amp) == 2 and 0.0 <= amp[0] < amp[1] <= 10.0,
-               "[low, high] with 0 <= low < high <= 10")
-
-    @classmethod
-    def from_config(cls, section: Mapping[str, Any], candidates: Sequence[str]
-                    ) -> DiagnosisSettings:
-        allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
-                   "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
-                   "seed", "discretisation_amplitude", "emulator_margin", "pair_margin",
-                   "noise_multiple", "gap_decision", "name_probability",
-                   "specimen_extrapolation", "velocity_sd_m_s"}
-        unknown = sorted(set(section) - allowed)
-        _check("keys", unknown, not unknown, f"{sorted(allowed)}")
-        kw = {k: tuple(v) if k == "discretisation_amplitude" else v
-              for k, v in section.items()
-              if k not in ("timing_offset_max_ms", "calibration", "velocity_sd_m_s")}
-        return cls(calibration=tuple(section["calibration"]), candidates=tuple(candidates),
-                   tau_max=1e-3 * section.get("timing_offset_max_ms", 0.5),
-                   velocity_sd=section.get("velocity_sd_m_s", 0.05), **kw)
+#: the emulators' checks by ``<effect>/<case>`` (:func:`emulators_from_library`)
+Checks = Mapping[str, Mapping[str, Any]]
 
 
 def emulators_from_library(datasets: Mapping[str, xr.Dataset],
@@ -177,7 +112,7 @@ def emulators_from_library(datasets: Mapping[str, xr.Dataset],
                         if Case.from_key(case).channel == "impact" else None)
     for (effect, case, design), g in list(groups.items()):
         if effect == space.REFINED:
-            groups[(effect, case, design)] = _mode(g, groups.get((space.BASELINE, case, design)),
+            groups[(effect, case, design)] = _mode(g, groups.get((BASELINE, case, design)),
                                                    case, design)
     ems, checks = {}, {}
     for (effect, case, design), g in sorted(groups.items()):
@@ -226,180 +161,277 @@ def _mode(refined: Mapping[str, Any], base: Mapping[str, Any] | None, case: str,
     return {**refined, "Y": refined["Y"] - base["Y"]}
 
 
-def _ident(fit: FitResult) -> dict[str, Any]:
-    if fit.identifiability is None:
-        return {}
-    i = fit.identifiability
-    return {n: {"rel_std_error": se if math.isfinite(se) else None, "identifiable": ok}
-            for n, se, ok in zip(i.names, i.rel_std_error, i.identifiable)
-            if not n.startswith("tau[")}
-
-
 def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulator.Emulator],
-             settings: DiagnosisSettings,
-             emulator_errors: Mapping[str, Mapping[str, Any]] | None = None) -> dict[str, Any]:
-    """The report (a JSON-ready mapping) of one data set; see the module docstring.
-    ``emulator_errors``: the emulators' checks (:func:`emulators_from_library`), for the
-    resolution test; without them every candidate counts as resolved."""
-    cal = [t for t in trials if t.case.key in settings.calibration]
-    held = [t for t in trials if t.case.key not in settings.calibration]
-    _check("calibration", list(settings.calibration), bool(cal),
-           f"cases present in the data: {sorted({t.case.key for t in trials})}")
+             settings: DiagnosisSettings, emulator_errors: Checks | None = None) -> Diagnosis:
+    """The report of one data set; see the module docstring. ``emulator_errors``: the
+    emulators' checks (:func:`emulators_from_library`), for the resolution test; without them
+    every candidate counts as resolved."""
+    checks = emulator_errors or {}
+    fitted = fit_models(split_trials(trials, emulators, settings), emulators, settings)
+    readings = read_scopes(fitted, checks)
+    decision = decide_cause(fitted, readings)
+    return assemble(fitted, readings, decision, answer_of(fitted, decision), checks)
+
+
+@dataclass(frozen=True)
+class TrialSets:
+    """A data set's trials: all of them, those of the calibration cases (what every model is
+    fitted to) and the others (held out: only their specimens and offsets are refitted)."""
+
+    all: tuple[Trial, ...]
+    calibration: tuple[Trial, ...]
+    held_out: tuple[Trial, ...]
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        """The calibration trials' channels, sorted."""
+        return tuple(sorted({t.case.channel for t in self.calibration}))
+
+    def calibration_of(self, channels: Sequence[str]) -> list[Trial]:
+        return [t for t in self.calibration if t.case.channel in channels]
+
+    def held_out_of(self, channels: Sequence[str]) -> list[Trial]:
+        """The held-out trials of ``channels``; all of them where none is of these."""
+        return [t for t in self.held_out if t.case.channel in channels] or list(self.held_out)
+
+
+def split_trials(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulator.Emulator],
+                 settings: DiagnosisSettings) -> TrialSets:
+    """The trials by role, once the data are checked to hold a calibration case and the library
+    to hold every case of the data."""
+    cal = tuple(t for t in trials if t.case.key in settings.calibration)
+    held = tuple(t for t in trials if t.case.key not in settings.calibration)
+    check_setting("calibration", list(settings.calibration), bool(cal),
+                  f"cases present in the data: {sorted({t.case.key for t in trials})}")
     missing = sorted({t.case.key for t in trials} - {c for _, c in emulators})
     if missing:
         raise ValueError(f"the library has no runs for case(s) {missing} of the data; "
                          f"library cases: {sorted({c for _, c in emulators})}")
-    fits: dict[str, FitResult] = {}
-    preds: dict[str, Predictor] = {}
-    for name in model_names(settings.candidates, settings.pairs):
-        pred = Predictor(model_for(name), emulators, settings.discretisation_amplitude,
-                         frozenset(t.case.key for t in cal))
-        preds[name] = pred
-        fits[name] = fit_model(pred, cal, settings.tau_max, settings.n_starts, settings.seed,
-                               max_rel_se=settings.max_rel_se,
-                               specimen_margin=settings.specimen_extrapolation,
-                               velocity_sd=settings.velocity_sd)
-        log.info("%s: BIC %.1f (k = %d, n_eff = %.0f)", name, fits[name].bic, fits[name].k,
-                 fits[name].n_eff)
+    return TrialSets(tuple(trials), cal, held)
 
-    def evaluate(name: str) -> dict[str, Any]:
-        out = {"calibration": gap_split(cal, fits[name].residuals, settings.split_compression)}
-        if held:
-            values, taus, res = refit_specimens(preds[name], held, fits[name].values,
-                                                settings.tau_max, settings.n_starts,
-                                                settings.seed, settings.specimen_extrapolation,
-                                                settings.velocity_sd)
-            out["held_out"] = gap_split(held, res, settings.split_compression)
-            out["_held"] = (values, taus, res)
-        return out
 
-    sc = settings.split_compression
-    evaluated = {space.BASELINE: evaluate(space.BASELINE)}
+@dataclass(frozen=True)
+class HeldOutRefit:
+    """A model's held-out trials refitted at its calibration fit's effect parameters and
+    discretisation amplitudes (:func:`~cordsim.gap.fit.refit_specimens`)."""
 
-    def evaluated_for(name: str) -> dict[str, Any]:
-        if name not in evaluated:
-            evaluated[name] = evaluate(name)
-        return evaluated[name]
+    values: dict[str, dict[str, float]]
+    taus: dict[str, float]
+    residuals: dict[str, np.ndarray]
 
-    def scope_verdict(scope: tuple[str, ...]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-        """The decision's inputs with the gap read on the calibration (and held-out) trials
-        of the channels ``scope`` only -- the best resolved candidate, the held-out gaps before
-        and after the chosen model -- and the ranking rows (every model's misfit and emulator
-        error there)."""
-        cal_s = [t for t in cal if t.case.channel in scope]
-        gap = gap_split(cal_s, fits[space.BASELINE].residuals, sc)["total_rel_rms"]
-        weights = case_weights(cal_s, fits[space.BASELINE].residuals)
-        probs, log_z = model_probabilities(fits, cal_s, emulator_errors or {})
-        rows = []
-        for name, f in sorted(fits.items(), key=lambda kv: kv[1].bic):
-            cal_rms = gap_split(cal_s, f.residuals, sc)["total_rel_rms"]
-            em_err = model_error(name, weights, emulator_errors or {})
-            rows.append({
-                "model": name, "k": f.k, "loglik": f.loglik, "n_eff": f.n_eff, "bic": f.bic,
-                "delta_bic": f.bic - fits[space.BASELINE].bic,
-                "parameters": {k: v for k, v in f.values.items() if "." in k},
-                "discretisation": {k: v for k, v in f.values.items()
-                                   if k.startswith(space.DISCRETISATION)},
-                "specimens": f.specimens(),
-                "identifiability": _ident(f), "calibration_rel_rms": cal_rms,
-                "emulator_error": em_err, "log_evidence": log_z[name],
-                "probability": probs[name],
-                "resolved": gap - cal_rms > settings.emulator_margin * em_err})
-        candidates = [r for r in rows if r["model"] != space.BASELINE]
-        best = parsimonious(next((r for r in candidates if r["resolved"]), None), candidates,
-                            settings.pair_margin)
-        chosen = (best or (candidates[0] if candidates else {"model": space.BASELINE}))["model"]
-        return {"channels": list(scope), "gap": gap, "noise_floor": noise_floor(trials, cal_s),
-                "best": None if best is None else
-                {k: best[k] for k in ("model", "delta_bic", "calibration_rel_rms")},
-                "chosen": chosen, "held": held_gaps(scope, chosen),
-                "model_probabilities": probs}, rows
 
-    def held_gaps(scope: tuple[str, ...], model: str) -> tuple[float, float] | None:
-        """The held-out gaps of the channels ``scope`` (all held-out trials where none is of
-        them): the baseline's and ``model``'s; None without held-out cases."""
-        if not held:
+class FittedModels:
+    """Every model of a diagnosis fitted to the calibration trials, with its predictor, and its
+    gaps on the calibration and the held-out trials. A model's held-out trials are refitted
+    when a step first asks for them (each refit is a fit per held-out case, and only the
+    baseline and the models a decision reads need one)."""
+
+    def __init__(self, trials: TrialSets, predictors: Mapping[str, Predictor],
+                 fits: Mapping[str, FitResult], settings: DiagnosisSettings) -> None:
+        self.trials, self.settings = trials, settings
+        self.predictors, self.fits = dict(predictors), dict(fits)
+        self._refits: dict[str, HeldOutRefit] = {}
+
+    def refit(self, name: str) -> HeldOutRefit:
+        """The model's held-out trials refitted (none without held-out cases)."""
+        if name not in self._refits:
+            s = self.settings
+            self._refits[name] = HeldOutRefit(*refit_specimens(
+                self.predictors[name], self.trials.held_out, self.fits[name].values, s.tau_max,
+                s.n_starts, s.seed, s.specimen_extrapolation, s.velocity_sd))
+        return self._refits[name]
+
+    def evaluation(self, name: str) -> Evaluation:
+        """The model's gap on the calibration trials and on the held-out ones."""
+        sc, trials = self.settings.split_compression, self.trials
+        return Evaluation(gap_split(trials.calibration, self.fits[name].residuals, sc),
+                          gap_split(trials.held_out, self.refit(name).residuals, sc)
+                          if trials.held_out else None)
+
+    def held_out_gaps(self, channels: Sequence[str], name: str) -> tuple[float, float] | None:
+        """The held-out gaps of ``channels`` (:meth:`TrialSets.held_out_of`): the baseline's and
+        the model's; None without held-out cases."""
+        if not self.trials.held_out:
             return None
-        held_s = [t for t in held if t.case.channel in scope] or held
-        return tuple(gap_split(held_s, evaluated_for(m)["_held"][2], sc)["total_rel_rms"]
-                     for m in (space.BASELINE, model))
+        held = self.trials.held_out_of(channels)
+        before, after = (gap_split(held, self.refit(m).residuals,
+                                   self.settings.split_compression).total_rel_rms
+                         for m in (BASELINE, name))
+        return before, after
 
-    base = evaluated[space.BASELINE]
-    channels = sorted({t.case.channel for t in cal})
-    scopes = ([tuple(channels)] if settings.gap_decision == "pooled" else
+    def with_held_out(self, name: str) -> FitResult:
+        """The model's fit with the held-out trials' refitted values, offsets and residuals
+        added (for metrics, figures)."""
+        fit = self.fits[name]
+        if not self.trials.held_out:
+            return fit
+        held = self.refit(name)
+        return dataclasses.replace(fit, taus={**fit.taus, **held.taus},
+                                   residuals={**fit.residuals, **held.residuals},
+                                   trial_values={**fit.trial_values, **held.values})
+
+
+def fit_models(trials: TrialSets, emulators: Mapping[tuple[str, str], emulator.Emulator],
+               settings: DiagnosisSettings) -> FittedModels:
+    """The baseline, every candidate and (with ``pairs``) every pair fitted to the calibration
+    trials."""
+    cases = frozenset(t.case.key for t in trials.calibration)
+    predictors, fits = {}, {}
+    for name in model_names(settings.candidates, settings.pairs):
+        predictors[name] = Predictor(model_for(name), emulators,
+                                     settings.discretisation_amplitude, cases)
+        fit = fit_model(predictors[name], trials.calibration, settings.tau_max,
+                        settings.n_starts, settings.seed, max_rel_se=settings.max_rel_se,
+                        specimen_margin=settings.specimen_extrapolation,
+                        velocity_sd=settings.velocity_sd)
+        log.info("%s: BIC %.1f (k = %d, n_eff = %.0f)", name, fit.bic, fit.k, fit.n_eff)
+        fits[name] = fit
+    return FittedModels(trials, predictors, fits, settings)
+
+
+@dataclass(frozen=True)
+class ScopeReading:
+    """The decision's inputs on one set of channels and the ranking read there."""
+
+    verdict: ScopeVerdict
+    ranking: tuple[RankingRow, ...]
+
+
+def read_scopes(fitted: FittedModels, checks: Checks) -> dict[str, ScopeReading]:
+    """Each set of channels a decision may read (``a+b`` by name): all calibration channels
+    together (``pooled``) or every subset of them (``per_channel``)."""
+    channels = fitted.trials.channels
+    scopes = ([channels] if fitted.settings.gap_decision == "pooled" else
               [s for k in range(1, len(channels) + 1) for s in itertools.combinations(channels, k)])
-    verdicts, rankings = {}, {}
-    for s in scopes:
-        verdicts["+".join(s)], rankings["+".join(s)] = scope_verdict(s)
-    per_channel = {c: {"gap": base["calibration"]["channels"][c]["rel_rms"],
-                       "noise_floor": noise_floor(trials, [t for t in cal if t.case.channel == c])}
-                   for c in channels}
-    cause, reason, scope = judge(verdicts, per_channel, settings.gap_threshold, asdict(settings))
-    key = "+".join(scope or channels)
-    verdict, ranking, chosen = verdicts[key], rankings[key], verdicts[key]["chosen"]
-    probs = verdict["model_probabilities"]
-    answer = decide_answer(cause, reason, verdict["gap"], applied_threshold(
-        settings.gap_threshold, settings.noise_multiple, verdict["noise_floor"]), probs,
-        {r["model"]: r for r in ranking}, lambda m: held_gaps(scope or tuple(channels), m),
-        settings.name_probability, settings.residual_fraction)
-    after = evaluated_for(chosen)
-    shrink = {"model": chosen, "before": {k: v for k, v in base.items() if not k.startswith("_")},
-              "after": {k: v for k, v in after.items() if not k.startswith("_")}}
-    base_fit = _with_held(fits[space.BASELINE], base)
-    chosen_fit = _with_held(fits[chosen], after)
-    label = "virtual" if any(t.source == "virtual" for t in trials) else "digitised"
-    return {
-        "data_source": label,
-        "calibration_cases": sorted({t.case.key for t in cal}),
-        "held_out_cases": sorted({t.case.key for t in held}),
-        "n_trials": len(trials),
-        "where": {**gap_split(trials, base_fit.residuals, settings.split_compression),
-                  "cases": case_metrics(preds[space.BASELINE], base_fit, trials),
-                  "noise_rel": noise_level(trials)},
-        "ranking": ranking,
-        "answer": answer.label, "answer_kind": answer.kind, "answer_reason": answer.reason,
-        "answer_model": answer.model, "probability": answer.probability,
-        "mechanism_probabilities": mechanism_probabilities(probs),
-        "model_probabilities": probs,
-        "cause": cause, "cause_reason": reason, "best_candidate": chosen,
-        "threshold": {"gap_threshold": settings.gap_threshold,
-                      "noise_floor": verdict["noise_floor"],
-                      "noise_multiple": settings.noise_multiple,
-                      "applied": applied_threshold(settings.gap_threshold,
-                                                   settings.noise_multiple, verdict["noise_floor"]),
-                      "channels": {c: {**v, "applied": applied_threshold(
-                          settings.gap_threshold, settings.noise_multiple, v["noise_floor"])}
-                          for c, v in per_channel.items()}},
-        "decision_channels": list(scope), "scopes": verdicts,
-        "alternatives": alternatives(chosen, ranking, settings.bic_margin),
-        "shrinkage": shrink,
-        "after": {"cases": case_metrics(preds[chosen], chosen_fit, trials)},
-        # per trial, the values each of the two models was fitted (or refitted) to there, and
-        # the trials' timing offsets: what cordsim.gap.confirm simulates
-        "fitted": {m: {"values": {t.name: f.values_for(t.name) for t in trials},
-                       "taus": f.taus} for m, f in ((space.BASELINE, base_fit),
-                                                    (chosen, chosen_fit))},
-        "settings": {**asdict(settings), "tau_max_s": settings.tau_max},
-        "_curves": _curves(trials, {space.BASELINE: (preds[space.BASELINE], base_fit),
-                                    chosen: (preds[chosen], chosen_fit)}),
-    }
+    return {"+".join(s): read_scope(fitted, s, checks) for s in scopes}
 
 
-def _with_held(fit: FitResult, ev: Mapping[str, Any]) -> FitResult:
-    """The fit with the held-out cases' refitted values, offsets and residuals added (for
-    metrics, figures)."""
-    if "_held" not in ev:
-        return fit
-    values, taus, res = ev["_held"]
-    return dataclasses.replace(fit, taus={**fit.taus, **taus}, residuals={**fit.residuals, **res},
-                               trial_values={**fit.trial_values, **values})
+def read_scope(fitted: FittedModels, channels: tuple[str, ...], checks: Checks
+               ) -> ScopeReading:
+    """The gap read on the calibration (and held-out) trials of ``channels`` only: every
+    model's ranking row there (best BIC first), the best resolved candidate, the model chosen
+    and the held-out gaps before and after it."""
+    settings, base = fitted.settings, fitted.fits[BASELINE]
+    cal = fitted.trials.calibration_of(channels)
+    gap = gap_split(cal, base.residuals, settings.split_compression).total_rel_rms
+    weights = case_weights(cal, base.residuals)
+    probs, log_z = model_probabilities(fitted.fits, cal, checks)
+    ranking = []
+    for name, f in sorted(fitted.fits.items(), key=lambda kv: kv[1].bic):
+        cal_rms = gap_split(cal, f.residuals, settings.split_compression).total_rel_rms
+        em_err = model_error(name, weights, checks)
+        ranking.append(RankingRow(
+            model=name, k=f.k, loglik=f.loglik, n_eff=f.n_eff, bic=f.bic,
+            delta_bic=f.bic - base.bic,
+            parameters={k: v for k, v in f.values.items() if "." in k},
+            discretisation={k: v for k, v in f.values.items()
+                            if k.startswith(space.DISCRETISATION)},
+            specimens=f.specimens(), identifiability=_identifiability(f),
+            calibration_rel_rms=cal_rms, emulator_error=em_err, log_evidence=log_z[name],
+            probability=probs[name],
+            resolved=gap - cal_rms > settings.emulator_margin * em_err))
+    candidates = [r for r in ranking if r.model != BASELINE]
+    best = parsimonious(next((r for r in candidates if r.resolved), None), candidates,
+                        settings.pair_margin)
+    chosen = (best.model if best is not None else
+              candidates[0].model if candidates else BASELINE)
+    verdict = ScopeVerdict(
+        channels=channels, gap=gap, noise_floor=noise_floor(fitted.trials.all, cal),
+        best=None if best is None else BestCandidate(best.model, best.delta_bic,
+                                                     best.calibration_rel_rms),
+        chosen=chosen, held=fitted.held_out_gaps(channels, chosen), model_probabilities=probs)
+    return ScopeReading(verdict, tuple(ranking))
 
 
-def _curves(trials: Sequence[Trial], models: Mapping[str, tuple[Predictor, FitResult]]
-            ) -> dict[str, Any]:
-    """Per trial: data and each model at the trial's abscissae (for the figures)."""
-    return {t.name: {"case": t.case.key, "x": t.x, "y": t.y,
-                     **{m: model_at(p, f, t) for m, (p, f) in models.items()}} for t in trials}
+def _identifiability(fit: FitResult) -> dict[str, ParameterIdentifiability]:
+    if fit.identifiability is None:
+        return {}
+    i = fit.identifiability
+    return {n: ParameterIdentifiability(se if math.isfinite(se) else None, ok)
+            for n, se, ok in zip(i.names, i.rel_std_error, i.identifiable)
+            if not n.startswith("tau[")}
 
 
-__all__ = ["GAP_DECISIONS", "DiagnosisSettings", "diagnose", "emulators_from_library"]
+@dataclass(frozen=True)
+class PointDecision:
+    """The point decision: cause, reason, the channels decided on (none where no channel's gap
+    is above its threshold), the channels its reading is of (those, or all calibration
+    channels), that reading, and each calibration channel's own gap and threshold."""
+
+    cause: str
+    reason: str
+    channels: tuple[str, ...]
+    scope: tuple[str, ...]
+    reading: ScopeReading
+    thresholds: dict[str, ChannelThreshold]
+
+
+def decide_cause(fitted: FittedModels, readings: Mapping[str, ScopeReading]) -> PointDecision:
+    """The point decision (:func:`~cordsim.gap.decision.judge`) from the scopes' verdicts and
+    each calibration channel's gap and noise floor."""
+    settings, trials = fitted.settings, fitted.trials
+    base = fitted.evaluation(BASELINE).calibration
+    thresholds = {}
+    for c in trials.channels:
+        floor = noise_floor(trials.all, trials.calibration_of((c,)))
+        thresholds[c] = ChannelThreshold(base.channels[c].rel_rms, floor, applied_threshold(
+            settings.gap_threshold, settings.noise_multiple, floor))
+    cause, reason, channels = judge({k: r.verdict for k, r in readings.items()}, thresholds,
+                                    settings.gap_threshold, settings)
+    scope = channels or trials.channels
+    return PointDecision(cause, reason, channels, scope, readings["+".join(scope)], thresholds)
+
+
+def answer_of(fitted: FittedModels, decision: PointDecision) -> Answer:
+    """The probability rule's answer (:func:`~cordsim.gap.answer.decide_answer`) on the point
+    decision's reading."""
+    settings, verdict = fitted.settings, decision.reading.verdict
+    return decide_answer(
+        decision.cause, decision.reason, verdict.gap,
+        applied_threshold(settings.gap_threshold, settings.noise_multiple, verdict.noise_floor),
+        verdict.model_probabilities, {r.model: r for r in decision.reading.ranking},
+        lambda m: fitted.held_out_gaps(decision.scope, m), settings.name_probability,
+        settings.residual_fraction)
+
+
+def assemble(fitted: FittedModels, readings: Mapping[str, ScopeReading],
+             decision: PointDecision, answer: Answer, checks: Checks) -> Diagnosis:
+    """The report: the decisions with their inputs, and the baseline and the chosen model over
+    all trials (held-out ones refitted): where the gap lies, the shrinkage, the metrics, the
+    fitted values and the curves."""
+    trials, settings, verdict = fitted.trials, fitted.settings, decision.reading.verdict
+    chosen = verdict.chosen
+    models = {m: (fitted.predictors[m], fitted.with_held_out(m)) for m in (BASELINE, chosen)}
+    base_pred, base_fit = models[BASELINE]
+    split = gap_split(trials.all, base_fit.residuals, settings.split_compression)
+    return Diagnosis(
+        data_source="virtual" if any(t.source == "virtual" for t in trials.all) else "digitised",
+        calibration_cases=tuple(sorted({t.case.key for t in trials.calibration})),
+        held_out_cases=tuple(sorted({t.case.key for t in trials.held_out})),
+        n_trials=len(trials.all),
+        where=Where(split.total_rel_rms, split.channels,
+                    cases=case_metrics(base_pred, base_fit, trials.all),
+                    noise_rel=noise_level(trials.all)),
+        ranking=decision.reading.ranking, answer=answer,
+        mechanism_probabilities=mechanism_probabilities(verdict.model_probabilities),
+        model_probabilities=verdict.model_probabilities,
+        cause=decision.cause, cause_reason=decision.reason, best_candidate=chosen,
+        threshold=Threshold(settings.gap_threshold, verdict.noise_floor, settings.noise_multiple,
+                            applied_threshold(settings.gap_threshold, settings.noise_multiple,
+                                              verdict.noise_floor), decision.thresholds),
+        decision_channels=decision.channels,
+        scopes={k: r.verdict for k, r in readings.items()},
+        alternatives=alternatives(chosen, decision.reading.ranking, settings.bic_margin),
+        shrinkage=Shrinkage(chosen, fitted.evaluation(BASELINE), fitted.evaluation(chosen)),
+        after=ModelCases(case_metrics(*models[chosen], trials.all)),
+        fitted={m: FittedValues({t.name: f.values_for(t.name) for t in trials.all}, f.taus)
+                for m, (_, f) in models.items()},
+        settings=settings, emulator_validation=checks,
+        curves={t.name: TrialCurves(t.case.key, t.x, t.y,
+                                    {m: model_at(p, f, t) for m, (p, f) in models.items()})
+                for t in trials.all})
+
+
+__all__ = ["FittedModels", "PointDecision", "ScopeReading", "TrialSets", "answer_of", "assemble",
+           "decide_cause", "diagnose", "emulators_from_library", "fit_models", "read_scope",
+           "read_scopes", "split_trials"]

@@ -39,7 +39,7 @@ import pandas as pd
 import xarray as xr
 
 from cordsim.gap import space
-from cordsim.gap.diagnose import DiagnosisSettings
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.emulator_benchmark import Emulators, synthetic_case
 from cordsim.gap.fit import Predictor, fit_model, model_for
 from cordsim.gap.library import Case

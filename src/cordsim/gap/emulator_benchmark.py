@@ -31,7 +31,8 @@ import numpy as np
 import pandas as pd
 
 from cordsim.gap import blind, emulator, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.diagnose import diagnose
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.fit import Predictor, model_for
 from cordsim.gap.library import Case
 from cordsim.gap.measurement import Measurement, measure_trajectory, peak, timing_offset
@@ -106,9 +107,9 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
         rep = diagnose(list(case.trials), diagnosis_ems, settings, checks)
         truth = {"effects": case.effects, "label": model}
         rows.append({**blind.score_case(case.name, truth, rep), "noise_rel": noise,
-                     "point_wrong_single": blind.wrong_single(case.effects, rep["cause"]),
-                     "gap_calibration": rep["shrinkage"]["before"]["calibration"]
-                     ["total_rel_rms"], "source": "emulator-level synthetic"})
+                     "point_wrong_single": blind.wrong_single(case.effects, rep.cause),
+                     "gap_calibration": rep.shrinkage.before.calibration.total_rel_rms,
+                     "source": "emulator-level synthetic"})
     return pd.DataFrame(rows)
 
 

@@ -46,7 +46,8 @@ import numpy as np
 import pandas as pd
 
 from cordsim.gap import benchmark, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose
+from cordsim.gap.diagnose import diagnose
+from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.emulator_benchmark import Emulators, development_emulators
 from cordsim.gap.fit import Predictor, model_for
 from cordsim.gap.library import Case
@@ -238,10 +239,9 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
         trials, effects, found, noise_rel = made
         rep = diagnose(trials, diagnosis_ems, settings, checks)
         rows.append({**benchmark.score(name, effects, found, rep, SOURCE),
-                     "noise_rel": noise_rel, "cause": rep["cause"],
-                     "gap_calibration": rep["shrinkage"]["before"]["calibration"]
-                     ["total_rel_rms"], "threshold": rep["threshold"]["applied"],
-                     "answer_reason": rep["answer_reason"]})
+                     "noise_rel": noise_rel, "cause": rep.cause,
+                     "gap_calibration": rep.shrinkage.before.calibration.total_rel_rms,
+                     "threshold": rep.threshold.applied, "answer_reason": rep.answer.reason})
     return pd.DataFrame(rows)
 
 

@@ -24,7 +24,8 @@ import yaml
 
 from cordsim.gap import report as gap_report
 from cordsim.gap import shipped, space
-from cordsim.gap.diagnose import DiagnosisSettings, diagnose, emulators_from_library
+from cordsim.gap.diagnose import diagnose, emulators_from_library
+from cordsim.gap.diagnosis import Diagnosis, DiagnosisSettings
 from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
@@ -119,14 +120,13 @@ def diagnosis_settings(cfg: Mapping[str, Any]) -> DiagnosisSettings:
 def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
                  library: Mapping[str, xr.Dataset], settings: DiagnosisSettings,
                  nuisance_bounds: Mapping[str, tuple[float, float]],
-                 emulator: Mapping[str, Any]) -> dict[str, Any]:
+                 emulator: Mapping[str, Any]) -> Diagnosis:
     """Diagnose the trials of ``experiment_dir`` (only its impact/ and indentation/ CSVs are
     read) and write the report files to ``out_dir`` (``emulator``: the emulators' options,
     :func:`emulator_options`)."""
     trials = read_experiment(experiment_dir)
     ems, checks = emulators_from_library(library, nuisance_bounds, **emulator)
     rep = diagnose(trials, ems, settings, checks)
-    rep["emulator_validation"] = checks
     gap_report.write(rep, out_dir)
     return rep
 

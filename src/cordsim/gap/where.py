@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Mapping, Sequence
-from typing import Any
 
 import numpy as np
 from scipy.stats import t as student_t
 
 from cordsim.analysis import cora, iso18571, split_phases, until_return
+from cordsim.gap.diagnosis import (DURATION_PHASES, CaseMeasures, CaseMetrics, ChannelGap,
+                                   GapSplit, PhaseGap)
 from cordsim.gap.fit import FitResult, Predictor, shift_curve
 from cordsim.gap.trials import Trial, by_case, phase_masks
 
@@ -60,10 +61,11 @@ def _ratings(trial: Trial, model: np.ndarray) -> dict[str, float]:
     return out
 
 
-def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> dict[str, Any]:
+def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]
+                 ) -> dict[str, CaseMetrics]:
     """Per case: mean CORA and ISO 18571 ratings, peak values and (impact) phase durations of
-    experiment and model, each the mean over the case's trials, and under ``ci95`` the
-    half-width of each mean's 95% interval (:func:`mean_interval`)."""
+    experiment and model, each the mean over the case's trials, and the half-width of each
+    mean's 95% interval (:func:`mean_interval`)."""
     out = {}
     for case, group in sorted(by_case(trials).items()):
         rows = []
@@ -74,13 +76,15 @@ def case_metrics(pred: Predictor, fit: FitResult, trials: Sequence[Trial]) -> di
             if tr.case.channel == "impact":
                 for who, d in (("experiment", tr.y), ("model", m)):
                     dur = _durations(tr.x, d)
-                    for phase in ("loading", "rebound", "unloading"):
+                    for phase in DURATION_PHASES:
                         row[f"{phase}_duration_{who}_s"] = (dur or {}).get(phase, float("nan"))
             rows.append(row)
-        out[case] = {k: float(np.nanmean([r[k] for r in rows])) if any(
+        mean = {k: float(np.nanmean([r[k] for r in rows])) if any(
             np.isfinite(r[k]) for r in rows) else None for k in rows[0]}
-        out[case]["n_trials"] = len(group)
-        out[case]["ci95"] = {k: mean_interval([r[k] for r in rows]) for k in rows[0]}
+        half = {k: mean_interval([r[k] for r in rows]) for k in rows[0]}
+        # the rows' keys are the measures' names in the report's JSON form
+        out[case] = CaseMetrics(CaseMeasures.from_dict(mean), CaseMeasures.from_dict(half),
+                                len(group))
     return out
 
 
@@ -105,7 +109,7 @@ def sample_weights(trials: Sequence[Trial], res: Mapping[str, np.ndarray]) -> di
 
 
 def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
-              split_compression: float) -> dict[str, Any]:
+              split_compression: float) -> GapSplit:
     """Share of the total (peak-normalised, :func:`sample_weights`) mean-square misfit and
     relative RMS, per channel and phase; ``total_rel_rms`` over everything."""
     peak = {c: max(float(np.max(np.abs(t.y))) for t in trials if t.case.channel == c)
@@ -122,13 +126,13 @@ def gap_split(trials: Sequence[Trial], res: Mapping[str, np.ndarray],
             count[tr.case.channel][phase] += sel.size
     weight = sample_weights(trials, res)
     total = sum(weight[ch] * v for ch in sse for v in sse[ch].values())
-    out: dict[str, Any] = {"total_rel_rms": float(np.sqrt(total)), "channels": {}}
+    channels = {}
     for ch in sorted(sse):
         ch_sse, ch_n = sum(sse[ch].values()), sum(count[ch].values())
-        out["channels"][ch] = {
-            "share": weight[ch] * ch_sse / total if total > 0 else 0.0,
-            "rel_rms": float(np.sqrt(ch_sse / max(ch_n, 1))),
-            "phases": {p: {"share": weight[ch] * v / total if total > 0 else 0.0,
-                           "rel_rms": float(np.sqrt(v / max(count[ch][p], 1)))}
-                       for p, v in sse[ch].items()}}
-    return out
+        channels[ch] = ChannelGap(
+            share=weight[ch] * ch_sse / total if total > 0 else 0.0,
+            rel_rms=float(np.sqrt(ch_sse / max(ch_n, 1))),
+            phases={p: PhaseGap(share=weight[ch] * v / total if total > 0 else 0.0,
+                                rel_rms=float(np.sqrt(v / max(count[ch][p], 1))))
+                    for p, v in sse[ch].items()})
+    return GapSplit(float(np.sqrt(total)), channels)
