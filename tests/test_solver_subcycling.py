@@ -68,11 +68,12 @@ def test_partition_and_state_order(cord):
     history = core.state[0]  # (1 + terms, 6, points)
     history[...] = np.arange(history.shape[-1])  # each point's value is its original index
     original = core.elems.copy()
-    eng._partition()  # what the first subcycled cycle does
+    clock = eng.subcycling
+    clock.partition()  # what the first subcycled cycle does
     z = mesh.nodes[:, 2]
-    assert np.array_equal(np.flatnonzero(eng.small_node), np.flatnonzero(z >= LEVELS[4] - 1e-9))
+    assert np.array_equal(np.flatnonzero(clock.small_node), np.flatnonzero(z >= LEVELS[4] - 1e-9))
     zc = mesh.nodes[mesh.hexes, 2].mean(axis=1)
-    assert np.array_equal(np.sort(eng.fast_elems), np.flatnonzero(zc > LEVELS[3]))
+    assert np.array_equal(np.sort(clock.fast_elems), np.flatnonzero(zc > LEVELS[3]))
     assert core.n_fast == 4 and eng.parts[1].n_fast == 4
     assert np.array_equal(np.sort(core.elems), original)
     # the state of Gauss point g of the element at position i is at 8 S (i // S) + S g + i % S
@@ -94,7 +95,7 @@ def test_moving_bc_nodes_are_small():
     pull = NodalBC(s["zmin"], (2,), "velocity", lambda t: -0.01)
     eng, _ = _engine(4, bcs=[symmetry(s["xmin"], 0), symmetry(s["ymin"], 1), pull])
     eng.cycle()
-    assert eng.small_node[s["zmin"]].all()
+    assert eng.subcycling.small_node[s["zmin"]].all()
 
 
 def test_a_restarted_clock_opens_a_macro_step():

@@ -98,14 +98,14 @@ def apply_preload(model: IndentationModel, setup: IndentationSetup) -> Preload:
     time is that span's centre, the depth after preload D_pre = D0 - u(t_pre). Contact forces
     of a cycle belong to t_n (``engine.t_energy``)."""
     eng = model.engine
-    meter = ContactImpulse(eng)
+    meter = ContactImpulse(eng.contacts, eng.last_step)
     pair = eng.contacts.index(model.indenter_pair)
     window = FORCE_WINDOW * model.depth0 / model.velocity
     history = deque([(0.0, 0.0)])  # (meter time, indenter impulse y), oldest first
     force, span = 0.0, 0.0
     while force < setup.preload:
         eng.cycle()
-        meter.update()
+        meter.update(eng.dt_half)
         history.append((meter.time, float(meter.impulse[pair, 1])))
         while len(history) > 1 and history[1][0] <= meter.time - window:
             history.popleft()  # history[0]: the latest reading at least a window back

@@ -244,25 +244,26 @@ class ContactPair:
 
 
 class ContactImpulse:
-    """Cumulative impulse of every contact pair of an engine on its body (N s) and the time it
-    spans (s), from construction on: after each cycle ``update()`` adds dt_n * ``pair.force``,
-    dt_n = (dt_{n-1/2} + dt_{n+1/2}) / 2 the leapfrog kick of that force (half a step on the
-    engine's first cycle), exactly the impulse the nodes and bodies received. The difference of
-    two readings over the difference of their ``time`` is the exact mean force between them: a
-    load-cell reading that does not alias the per-cycle chatter of a few contact nodes, as an
+    """Cumulative impulse of each of the contact ``pairs`` on its body (N s) and the time it
+    spans (s), from construction on: after each cycle ``update(dt)`` adds dt_n * ``pair.force``,
+    dt_n = (dt_{n-1/2} + dt_{n+1/2}) / 2 the leapfrog kick of that force, exactly the impulse
+    the nodes and bodies received. ``last_step``: dt_{n-1/2} of the first cycle to come (the
+    engine's ``last_step``; 0 before its first cycle, whose kick is half a step). The difference
+    of two readings over the difference of their ``time`` is the exact mean force between them:
+    a load-cell reading that does not alias the per-cycle chatter of a few contact nodes, as an
     instantaneous sample every output step does."""
 
-    def __init__(self, eng) -> None:
-        self.eng = eng
-        self.impulse = np.zeros((len(eng.contacts), 3))
+    def __init__(self, pairs, last_step: float) -> None:
+        self.pairs = tuple(pairs)
+        self.impulse = np.zeros((len(self.pairs), 3))
         self.time = 0.0
-        self._dt_prev = eng.dt_half if eng.cycles else 0.0
+        self._dt_prev = last_step
 
-    def update(self) -> None:
-        """Add the cycle the engine has just completed (call once after every ``eng.cycle()``)."""
-        dt_next = self.eng.dt_half
-        dt_n = 0.5 * (self._dt_prev + dt_next)
-        self._dt_prev = dt_next
-        for k, pair in enumerate(self.eng.contacts):
+    def update(self, dt: float) -> None:
+        """Add the cycle just completed, whose step dt_{n+1/2} was ``dt`` (the engine's
+        ``dt_half``; call once after every cycle)."""
+        dt_n = 0.5 * (self._dt_prev + dt)
+        self._dt_prev = dt
+        for k, pair in enumerate(self.pairs):
             self.impulse[k] += dt_n * pair.force
         self.time += dt_n

@@ -55,7 +55,7 @@ class _Recorder:
     def __init__(self, eng: Engine, settings: RunSettings,
                  strain_rate_interval: float | None = None) -> None:
         self.eng, self.settings = eng, settings
-        self.impulse = ContactImpulse(eng)
+        self.impulse = ContactImpulse(eng.contacts, eng.last_step)
         self.strain_rate = (None if strain_rate_interval is None else SampledStrainRate(
             eng.hexes, eng.B, strain_rate_interval, eng.t, eng.x))
         self.rows: list[dict] = []
@@ -83,7 +83,7 @@ class _Recorder:
     def after_cycle(self) -> bool:
         """Record what this cycle owes; True if it wrote a history row."""
         eng, t = self.eng, self.eng.t_energy
-        self.impulse.update()
+        self.impulse.update(eng.dt_half)
         if self.strain_rate is not None:
             self.strain_rate.sample(eng.t, eng.x)
         self.take_fields()

@@ -97,7 +97,7 @@ def element_stress(eng) -> np.ndarray:
     Each element's law steps from its last update: the every-cycle elements' by the last step,
     the subcycled ones' by the time since their macro step opened. The engine is not changed."""
     sigma = np.zeros((eng.hexes.shape[0], 6))
-    since_macro = eng.t - eng._t_macro if eng.small_node is not None else eng.dt_half
+    since_macro = eng.t - eng.subcycling.macro_time
     for p in eng.parts:
         m = p.spec.material
         state = copy.deepcopy(p.state)

@@ -1,43 +1,22 @@
-"""The explicit central-difference (leapfrog) engine: model arrays, lumped mass, mass scaling and
-one cycle t_n -> t_{n+1}. The drivers (:mod:`cordsim.solver.dynamics`, :mod:`cordsim.solver.relax`)
-decide what to do between cycles.
+"""The explicit central-difference (leapfrog) engine: model arrays, lumped mass and one cycle
+t_n -> t_{n+1}. The drivers (:mod:`cordsim.solver.dynamics`, :mod:`cordsim.solver.relax`)
+decide what to do between cycles; the engine is built with a mass scaling
+(:mod:`cordsim.solver.mass_scaling`) and a clock, subcycled or not
+(:mod:`cordsim.solver.subcycling`).
 
 One cycle, with x = x_n and v = v_{n-1/2} on entry:
-  1. element kernels: internal force f_int(x_n), stable step dt_{n+1/2}, work += trapezoid;
+  1. element kernels: internal force f_int(x_n), stable step dt_{n+1/2}, work += trapezoid
+     (the clock says which elements run; mass scaling may then raise masses);
   2. external force: gravity, then each contact pair adds its forces (``pair.apply``);
-  3. v_{n+1/2} = v_{n-1/2} + dt_n (f_ext - f_int) / m, dt_n = (dt_{n-1/2} + dt_{n+1/2}) / 2;
-     boundary conditions overwrite the constrained components;
+  3. v_{n+1/2} = v_{n-1/2} + dt_n (f_ext - f_int) / m, dt_n = (dt_{n-1/2} + dt_{n+1/2}) / 2
+     (per node, from the clock); boundary conditions overwrite the constrained components;
   4. the applied external force (incl. reactions) m dv/dt_n + f_int gives the external work by the
      same trapezoidal rule as the internal work, so the balance is exact to O(dt^2);
   5. rigid bodies advance, x_{n+1} = x_n + dt_{n+1/2} v_{n+1/2}.
-
-Mass scaling (``target_dt``) raises the density of every element whose stable step is below
-the target, once from the reference state; with ``dynamic_mass_scaling`` also after the element
-pass of every cycle (LS-DYNA's DT2MS < 0 with MS1ST = 0), so elements that stiffen or thin out
-as they deform keep the step at the target instead of dragging it down. A mass raised at a
-moving node carries kinetic energy no force did work for: it is booked in
-``mass_scaling_work``, which the energy balance counts with the external work.
-
-Subcycling (``subcycle = N > 1``; the nodal partition of Belytschko, Yen & Mullen 1979,
-LS-DYNA's subcycling in spirit). Small nodes: those of elements whose reference step is below
-N x the smallest one (the thin pia), of contact pairs and of moving boundary conditions; the
-other nodes are large. Elements with a small node are computed every cycle; the rest, whose
-nodes are all large, every N cycles. Small nodes are kicked every cycle with the small step;
-large nodes once per macro step H = N dt (central difference on their own clock: the kick
-(H_prev + H_next) / 2 at the macro time, then a constant velocity, so their positions between
-macro times are the linear interpolation the small elements need). A macro step is fixed when
-it opens: N x the small step, which is bounded by the small elements' step and by 1 / N of the
-step of every element that has a large node; if the small elements' step falls during it, the
-remaining time is split into more, shorter small steps, so the large nodes' step stays the one
-their kick assumed. Energies are consistent only at macro times (``synchronized``), where every
-node and element is at the same time. It adds a time-discretisation error that vanishes with
-the step (at second order without bulk viscosity: tests/test_solver_subcycling.py), so it is an
-option whose effect on the study's outputs is measured (docs/performance.md), not a default.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -49,20 +28,19 @@ from cordsim.materials.dispatch import cacheable, register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
 from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
-                                     full_cycle_uncached, new_element_arrays, point_rows,
-                                     reduced_cycle, reduced_cycle_uncached, state_points)
+                                     full_cycle_uncached, new_element_arrays, reduced_cycle,
+                                     reduced_cycle_uncached, state_points)
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.full_block import S as BLOCK
 from cordsim.solver.leapfrog import finish_nodes, kick_velocities, n_chunks
+from cordsim.solver.mass_scaling import mass_scaling
 from cordsim.solver.model import MeshLike, NodalBC, PartSpec, check_engine_controls
+from cordsim.solver.subcycling import NoSubcycling, Subcycling, stable_step
 
 #: shear strain of the probe that measures a law's shear modulus for the hourglass stiffness
 _PROBE_SHEAR = 1e-6
 #: time step of that probe: short enough to give the instantaneous (unrelaxed) modulus
 _PROBE_DT = 1e-12
-#: subcycling: a small step may exceed the small elements' fresh stable step by this fraction
-#: (within the 1 - dt_safety margin) before the macro step is split into more small steps
-_SUBSTEP_SLACK = 0.01
 
 
 def shear_modulus(material) -> float:
@@ -98,9 +76,6 @@ class Engine:
                  min_elements_per_thread: int = 1000) -> None:
         check_engine_controls(dt_safety, bulk_q1, bulk_q2, target_dt, gravity, max_dt,
                               dynamic_mass_scaling, subcycle)
-        self.subcycle = int(subcycle)
-        self.target_dt = target_dt
-        self.dynamic_mass_scaling = bool(dynamic_mass_scaling)
         # an upper bound on the step (None: the stable step alone): a soft model whose stable
         # step lets a fast contact move a node a large share of an element per cycle
         self.max_dt = np.inf if max_dt is None else float(max_dt)
@@ -145,9 +120,9 @@ class Engine:
                                   position=self.X[self.hexes[e]].mean(axis=0))
         self.indptr, self.rows = node_element_map(self.hexes, n_nodes)
         self.out = new_element_arrays(ne)
-        self.mass_scale = np.ones(ne)
         self.hg_stiffness = np.zeros(ne)
         self.density = np.zeros(ne)
+        reference_dt = np.empty(ne)  # L_e / c0 of every element at its physical density
         self.parts: list[PartData] = []
         for p_idx, name in enumerate(self.part_names):
             spec = parts[name]
@@ -163,12 +138,10 @@ class Engine:
                 # kappa times the bending-mode stiffness of a cube (4 G L, L = V0^(1/3))
                 self.hg_stiffness[elems] = 4.0 * spec.hourglass_coefficient * G * np.cbrt(
                     self.V0[elems])
-            if target_dt is not None:
-                self._scale_mass(elems, spec.material.wave_speed0, target_dt)
-        self.added_mass = float(np.sum((self.mass_scale - 1.0) * self.density * self.V0))
-        self.mass_scaling_work = 0.0
-        # each element corner's share of the volume: a density change moves the nodal masses
-        self.corner_volume = nodal_volume if self.dynamic_mass_scaling else nodal_volume[:0]
+            reference_dt[elems] = self._element_dt0(elems, spec.material.wave_speed0)
+        self.mass_scaling = mass_scaling(target_dt, dynamic_mass_scaling, dt_safety,
+                                         reference_dt, self.density, self.V0, self.hexes,
+                                         nodal_volume)
         corner_mass = (self.density * self.mass_scale)[:, None] * nodal_volume
         self.mass = np.zeros((n_nodes, 1))
         gather(self.indptr, self.rows, corner_mass.reshape(-1, 1), self.mass)
@@ -179,6 +152,9 @@ class Engine:
         self.physical_mass = self.physical_mass[:, 0]
         self.gravity_force = (np.zeros((n_nodes, 3)) if gravity is None
                               else self.physical_mass[:, None] * np.asarray(gravity)[None, :])
+        stable_dt0 = reference_dt * np.sqrt(self.mass_scale)  # at the scaled masses
+        self.subcycling = (NoSubcycling() if subcycle == 1 else Subcycling(
+            int(subcycle), self.parts, self.hexes, n_nodes, stable_dt0, self._kept_small))
 
         self._pool: ThreadPoolExecutor | None = None
         self.x = self.X.copy()
@@ -191,18 +167,47 @@ class Engine:
         self._node_sums = np.zeros((2, n_chunks(n_nodes)))  # scratch of leapfrog.finish_nodes
         self.external_work = 0.0
         self.kinetic = 0.0
-        self.dt_half = self._initial_dt()
+        self.dt_half = min(dt_safety * np.min(stable_dt0), self.max_dt)
         self.free = np.ones((n_nodes, 3), dtype=bool)
         for bc in self.bcs:
             self.free[np.ix_(bc.nodes, bc.components)] = False
-        # subcycling: built at the first subcycled cycle (contacts are often added late)
-        self.small_node: np.ndarray | None = None
-        self.fast_elems = np.arange(ne)
-        self.large_elems = np.arange(0)  # elements with a large node (bound the macro step)
-        self.synchronized = True
         self.element_updates = 0  # element kernel evaluations (the cost subcycling cuts)
-        self._t_macro = 0.0  # when the last macro step opened
-        self._macro_next = 0.0  # the length of the open one (it closes at the sum)
+
+    @property
+    def mass_scale(self) -> np.ndarray:
+        """Every element's density factor (the element kernels read it)."""
+        return self.mass_scaling.scale
+
+    @property
+    def added_mass(self) -> float:
+        """The mass mass scaling has added, kg."""
+        return self.mass_scaling.added_mass
+
+    @property
+    def mass_scaling_work(self) -> float:
+        """The kinetic energy mass added at moving nodes carried in, J (energy balance)."""
+        return self.mass_scaling.work
+
+    @property
+    def target_dt(self) -> float | None:
+        """The mass scaling's target step, s (None: no mass scaling)."""
+        return self.mass_scaling.target_dt
+
+    @property
+    def subcycle(self) -> int:
+        """The subcycling factor N (1: none)."""
+        return self.subcycling.n
+
+    @property
+    def synchronized(self) -> bool:
+        """Whether the last cycle began at a macro time, where every node and element is at one
+        time and the energies are consistent (always, without subcycling)."""
+        return self.subcycling.synchronized
+
+    @property
+    def last_step(self) -> float:
+        """The step that brought x to t: dt_{n-1/2}, 0 before the first cycle."""
+        return self.dt_half if self.cycles else 0.0
 
     def _element_dt0(self, elems: np.ndarray, c0: float) -> np.ndarray:
         """Reference L_e / c0 for ``elems`` (initial step and mass scaling)."""
@@ -213,34 +218,11 @@ class Engine:
         area = 0.5 * np.linalg.norm(np.cross(d1, d2), axis=2).max(axis=1)
         return self.V0[elems] / area / c0
 
-    def _scale_mass(self, elems: np.ndarray, c0: float, target_dt: float) -> None:
-        """Per-element density factor so that safety * L/c >= target_dt (c ~ rho^(-1/2))."""
-        dt_e = self.dt_safety * self._element_dt0(elems, c0)
-        self.mass_scale[elems] = np.maximum(1.0, (target_dt / dt_e) ** 2)
-
-    def _raise_mass(self) -> None:
-        """Dynamic mass scaling after an element pass: every element whose step (``out.dt``,
-        at its current mass) fell below the target gets the density factor that brings it back
-        (c ~ rho^(-1/2); with bulk viscosity the step comes back slightly short, and the next
-        pass tops it up). The kinetic energy the added mass carries at v_{n-1/2} goes to
-        ``mass_scaling_work``. This cycle keeps the step of the lighter mass (conservative)."""
-        dt_e = self.dt_safety * self.out.dt
-        low = np.flatnonzero(dt_e < self.target_dt)
-        if not low.size:
-            return
-        old = self.mass_scale[low]
-        self.mass_scale[low] = old * (self.target_dt / dt_e[low]) ** 2
-        corner = ((self.mass_scale[low] - old) * self.density[low])[:, None] \
-            * self.corner_volume[low]
-        dm = np.bincount(self.hexes[low].ravel(), corner.ravel(), minlength=self.mass.size)
-        self.mass_scaling_work += 0.5 * float(np.dot(dm, np.einsum("ij,ij->i", self.v, self.v)))
-        self.mass += dm
-        self.added_mass += float(corner.sum())
-
-    def _initial_dt(self) -> float:
-        dts = [np.min(self._element_dt0(p.elems, p.spec.material.wave_speed0)
-                      * np.sqrt(self.mass_scale[p.elems])) for p in self.parts if p.elems.size]
-        return min(self.dt_safety * min(dts), self.max_dt)
+    def _kept_small(self) -> list[np.ndarray]:
+        """The nodes subcycling must kick every cycle: those of the contact pairs and of the
+        moving boundary conditions, as the engine holds them now."""
+        return ([pair.node_ids for pair in self.contacts]
+                + [bc.nodes for bc in self.bcs if bc.kind != "fixed"])
 
     def _part_slice(self, p: PartData, first: int, last: int, dt_mat: float,
                     dt_prev: float) -> None:
@@ -284,38 +266,7 @@ class Engine:
         self._run_elements(False, dt_mat, dt_prev)
         self._check_elements()
         gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
-        return min(self.dt_safety * float(np.min(self.out.dt)), self.max_dt)
-
-    def _partition(self) -> None:
-        """Split nodes into small and large, and order each part's elements every-cycle first
-        (its material state permuted alike), for subcycling (module docstring)."""
-        dt0 = np.empty(self.hexes.shape[0])
-        for p in self.parts:
-            dt0[p.elems] = self._element_dt0(p.elems, p.spec.material.wave_speed0) * np.sqrt(
-                self.mass_scale[p.elems])
-        small = np.zeros(self.X.shape[0], dtype=bool)
-        small[self.hexes[dt0 < self.subcycle * dt0.min()]] = True
-        for pair in self.contacts:
-            small[pair.node_ids] = True
-        for bc in self.bcs:
-            if bc.kind != "fixed":
-                small[bc.nodes] = True
-        has_small = small[self.hexes].any(axis=1)
-        for p in self.parts:
-            order = np.argsort(~has_small[p.elems], kind="stable")
-            new = point_rows(p.spec.formulation, np.arange(order.size)).ravel()
-            old = point_rows(p.spec.formulation, order).ravel()
-            n_points = state_points(p.spec.formulation, order.size)
-            for arr in p.state:
-                if arr.shape[-1] != n_points:
-                    raise ValueError(f"part {p.name!r}: a material state array of shape "
-                                     f"{arr.shape} is not indexed by point last")
-                arr[..., new] = arr[..., old]  # the right side is a copy (fancy indexing)
-            p.elems = p.elems[order]
-            p.n_fast = int(np.count_nonzero(has_small[p.elems]))
-        self.small_node = small
-        self.fast_elems = np.flatnonzero(has_small)
-        self.large_elems = np.flatnonzero(~small[self.hexes].all(axis=1))
+        return stable_step(self.out.dt, self.dt_safety, self.max_dt)
 
     def _check_elements(self) -> None:
         bad = np.flatnonzero(self.out.status)
@@ -348,81 +299,49 @@ class Engine:
                 self.v[np.ix_(bc.nodes, bc.components)] = (
                     0.0 if bc.kind == "fixed" else bc.function(self.t))
 
-    def _macro_step(self, sub: bool, dt_fast: float) -> float:
-        """Open a macro step at t_n; return its first small step."""
-        n = self.subcycle if sub else 1
-        dt_large = (self.dt_safety * float(np.min(self.out.dt[self.large_elems]))
-                    if self.large_elems.size else np.inf)
-        dt_next = min(dt_fast, dt_large / n)
-        self._macro_next = n * dt_next
-        return dt_next
-
-    def _substep(self, dt_fast: float) -> float:
-        """The next small step inside the open macro step: the remaining time in equal steps
-        no longer than ``dt_fast`` (normally the one the macro step opened with), give or take
-        ``_SUBSTEP_SLACK`` of it (a step lagging the element pass by one cycle, as the
-        unsubcycled engine's always does)."""
-        remaining = self._t_macro + self._macro_next - self.t
-        return remaining / math.ceil(remaining / dt_fast * (1.0 - _SUBSTEP_SLACK))
-
-    def _node_steps(self, dt_n: float, moved: float, macro: bool, since: float):
-        """Kick length and work span of every node this cycle, as :mod:`leapfrog` takes them:
-        one value (dt_n, moved) for all without subcycling; per node with it, large nodes
-        getting their macro-step values at macro times and 0 between."""
-        if self.small_node is None:
-            return np.array([dt_n]), np.array([moved])
-        large_kick = 0.5 * (since + self._macro_next) if macro else 0.0
-        kick = np.where(self.small_node, dt_n, large_kick)
-        span = np.where(self.small_node, moved, since if macro else 0.0)
-        return kick, span
-
-    def cycle(self, dt_mat: float | None = None, damp=None) -> float:
-        """Advance one step; ``dt_mat`` overrides the material step (np.inf: relaxed law);
-        ``damp(v_new)`` may modify v_{n+1/2} before the BCs (dynamic relaxation); either turns
-        subcycling off for the cycle. Returns dt."""
-        if self.cycles == 0:
-            self._initial_bc_velocity()
-        sub = self.subcycle > 1 and dt_mat is None and damp is None
-        if sub and self.small_node is None:
-            self._partition()
-        dt_prev = self.dt_half
-        moved = dt_prev if self.cycles else 0.0  # the step that brought x to t_n
-        self._run_elements(True, dt_prev if dt_mat is None else dt_mat, moved)
-        dt_fast = min(self.dt_safety * float(np.min(self.out.dt[self.fast_elems])), self.max_dt)
-        macro = (not sub or self.cycles == 0  # a (re)started clock opens a macro step
-                 or self._t_macro + self._macro_next - self.t <= 1e-6 * dt_prev)
-        since = self.t - self._t_macro if self.cycles else 0.0  # the last macro step's length
-        if macro:
-            self._run_elements(False, since if dt_mat is None else dt_mat, since)
-            self._t_macro = self.t
-        self._check_elements()
-        gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
-        dt_next = self._macro_step(sub, dt_fast) if macro else self._substep(dt_fast)
-        if not np.isfinite(dt_next) or dt_next <= 0.0:
-            raise SimulationError(f"stable time step {dt_next!r} s is not positive",
-                                  time=self.t)
-        if self.dynamic_mass_scaling:
-            self._raise_mass()
-        dt_n = 0.5 * (dt_prev + dt_next) if self.cycles else 0.5 * dt_next
-        kick, span = self._node_steps(dt_n, moved, macro, since)
+    def _external_force(self, dt_next: float) -> np.ndarray:
+        """Gravity plus every contact pair's forces at x_n (reactions into the bodies)."""
         f_ext = self.gravity_force.copy()
         for pair in self.contacts:
             pair.apply(self.x, self.v, self.mass, dt_next, f_ext)
-        self.f_ext = f_ext
+        return f_ext
+
+    def cycle(self, dt_mat: float | None = None, damp=None) -> float:
+        """Advance one step; ``dt_mat`` overrides the material step (np.inf: relaxed law);
+        ``damp(v_new)`` may modify v_{n+1/2} before the BCs (dynamic relaxation); either makes
+        the cycle synchronous (every node and element on one step). Returns dt."""
+        if self.cycles == 0:
+            self._initial_bc_velocity()
+        clock = self.subcycling
+        dt_prev, moved = self.dt_half, self.last_step
+        # 1. element pass at x_n, the step dt_{n+1/2}, masses raised to hold it (mass scaling)
+        clock.run_elements(self._run_elements, self.t, self.cycles, dt_prev, moved, dt_mat,
+                           synchronous=dt_mat is not None or damp is not None)
+        self._check_elements()
+        gather(self.indptr, self.rows, self.out.force.reshape(-1, 3), self.f_int)
+        dt_next = clock.next_step(self.t, self.out.dt, self.dt_safety, self.max_dt)
+        if not np.isfinite(dt_next) or dt_next <= 0.0:
+            raise SimulationError(f"stable time step {dt_next!r} s is not positive",
+                                  time=self.t)
+        self.mass_scaling.after_element_pass(self.out.dt, self.v, self.mass)
+        dt_n = 0.5 * (dt_prev + dt_next) if self.cycles else 0.5 * dt_next
+        kick, span = clock.node_steps(dt_n, moved)
+        # 2. external force; 3. kick v_{n-1/2} -> v_{n+1/2}, boundary conditions
+        self.f_ext = self._external_force(dt_next)
         v_new = np.empty_like(self.v)
-        kick_velocities(self.v, f_ext, self.f_int, self.mass, kick, v_new)
+        kick_velocities(self.v, self.f_ext, self.f_int, self.mass, kick, v_new)
         if damp is not None:
             damp(v_new)
         self.apply_bcs(v_new, dt_next)
-        # f_applied, x_{n+1}, the step's external work and the kinetic energy, in one pass
+        # 4. f_applied, x_{n+1}, the step's external work and the kinetic energy, in one pass
         work, self.kinetic = finish_nodes(self.v, v_new, self.mass, kick, span, self.f_int,
                                           self.f_applied, self.x, dt_next, self.cycles == 0,
                                           self._node_sums)
         self.external_work += work
         self.t_energy = self.t
-        self.synchronized = macro
         if not np.isfinite(self.kinetic):
             raise SimulationError("non-finite velocity", time=self.t)
+        # 5. rigid bodies; the clock moves to t_{n+1}
         for body in self.bodies:
             body.advance(dt_next)
         self.v = v_new

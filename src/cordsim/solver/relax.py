@@ -114,6 +114,6 @@ def _hand_over(eng: Engine) -> None:
     eng.out.rate_max[:] = 0.0
     eng.out.strain_max[:] = 0.0
     eng.external_work = 0.0
-    eng.mass_scaling_work = 0.0
+    eng.mass_scaling.work = 0.0
     eng.f_applied = eng.f_int.copy()
     eng.bcs = [NodalBC(bc.nodes, bc.components) for bc in eng.bcs]
