@@ -189,16 +189,6 @@ class Engine:
         return self.mass_scaling.work
 
     @property
-    def target_dt(self) -> float | None:
-        """The mass scaling's target step, s (None: no mass scaling)."""
-        return self.mass_scaling.target_dt
-
-    @property
-    def subcycle(self) -> int:
-        """The subcycling factor N (1: none)."""
-        return self.subcycling.n
-
-    @property
     def synchronized(self) -> bool:
         """Whether the last cycle began at a macro time, where every node and element is at one
         time and the energies are consistent (always, without subcycling)."""
