@@ -22,15 +22,18 @@ from numba import njit
 from cordsim.materials.dispatch import N_OUT, cacheable, update_block
 from cordsim.solver import full_block as fb
 from cordsim.solver import reduced_block as rb
+from cordsim.solver.elements import Geometry, NodalState, PartSlice, StepControls
 from cordsim.solver.hex8 import GAUSS_XI
 
 
 @njit(nogil=True, cache=True)
-def full_stress(params, state, elems, first, last, mass_scale, hexes, X, x, v, force, dt_mat,
-                gauss_xi, sigma):
-    """Mean Cauchy stress of the ``full`` elements ``elems[first:last]`` into ``sigma`` (rows
-    by global element id); ``state`` is consumed (pass a copy). Blocks as
+def full_stress(part, geometry, nodes, step, force, sigma):
+    """Mean Cauchy stress of the ``full`` elements of the slice ``part`` into ``sigma`` (rows
+    by global element id); the slice's ``state`` is consumed (pass a copy); ``force``: the
+    last cycle's (it enters only the work term, which is discarded). Arguments and blocks as
     :func:`cordsim.solver.elements.full_cycle`."""
+    params, state, _, elems, first, last = part
+    gauss_xi, dt_mat = geometry.gauss_xi, step.dt_mat
     nb_max = fb.S
     nodal = np.empty(fb.NODAL_ROWS * nb_max)
     modal = np.empty(fb.NODAL_ROWS * nb_max)
@@ -42,7 +45,7 @@ def full_stress(params, state, elems, first, last, mass_scale, hexes, X, x, v, f
     while i0 < last:
         lane0 = i0 % nb_max
         nb = min(nb_max - lane0, last - i0)
-        fb.gather(hexes, elems, i0, nb, X, x, v, force, mass_scale, 0.0, nodal, w)
+        fb.gather(geometry, nodes, step, elems, i0, nb, force, nodal, w)
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
             fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
@@ -66,10 +69,11 @@ def full_stress(params, state, elems, first, last, mass_scale, hexes, X, x, v, f
 
 
 @njit(nogil=True, cache=True)
-def reduced_stress(params, state, elems, first, last, mass_scale, hexes, X, x, v, force, dt_mat,
-                   B, V0, gamma, hg_stiffness, sigma):
-    """Cauchy stress of the ``reduced`` elements ``elems[first:last]`` (their one point) into
-    ``sigma``; ``state`` is consumed (pass a copy)."""
+def reduced_stress(part, geometry, nodes, step, force, sigma):
+    """Cauchy stress of the ``reduced`` elements of the slice ``part`` (their one point) into
+    ``sigma``; arguments as :func:`full_stress`."""
+    params, state, _, elems, first, last = part
+    dt_mat = step.dt_mat
     nb_max = fb.S
     nodal = np.empty(fb.NODAL_ROWS * nb_max)
     w = np.empty(rb.N_ROWS * nb_max)
@@ -77,8 +81,8 @@ def reduced_stress(params, state, elems, first, last, mass_scale, hexes, X, x, v
     res = np.empty((N_OUT, nb_max))
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
-        fb.gather(hexes, elems, i0, nb, X, x, v, force, mass_scale, 0.0, nodal, w)
-        rb.gather_reference(elems, i0, nb, B, V0, gamma, hg_stiffness, w)
+        fb.gather(geometry, nodes, step, elems, i0, nb, force, nodal, w)
+        rb.gather_reference(geometry, elems, i0, nb, w)
         rb.kinematics(nodal, nb, w, Fs)
         update_block(params, state, i0, nb, Fs, 0, dt_mat, res)
         for k in range(nb):
@@ -98,19 +102,19 @@ def element_stress(eng) -> np.ndarray:
     the subcycled ones' by the time since their macro step opened. The engine is not changed."""
     sigma = np.zeros((eng.hexes.shape[0], 6))
     since_macro = eng.t - eng.subcycling.macro_time
+    geometry = Geometry(eng.hexes, eng.X, eng.B, eng.V0, eng.gamma, eng.hg_stiffness, GAUSS_XI)
+    nodes = NodalState(eng.x, eng.v)
     for p in eng.parts:
         m = p.spec.material
         state = copy.deepcopy(p.state)
         cached = cacheable(m.params)
+        if p.spec.formulation == "full":
+            kernel = full_stress if cached else full_stress_uncached
+        else:
+            kernel = reduced_stress if cached else reduced_stress_uncached
         for first, last, dt_mat in ((0, p.n_fast, eng.dt_half),
                                     (p.n_fast, p.elems.size, since_macro)):
-            if last <= first:
-                continue
-            common = (m.params, state, p.elems, first, last, eng.mass_scale, eng.hexes, eng.X,
-                      eng.x, eng.v, eng.out.force, dt_mat)
-            if p.spec.formulation == "full":
-                (full_stress if cached else full_stress_uncached)(*common, GAUSS_XI, sigma)
-            else:
-                (reduced_stress if cached else reduced_stress_uncached)(
-                    *common, eng.B, eng.V0, eng.gamma, eng.hg_stiffness, sigma)
+            if last > first:
+                kernel(PartSlice(m.params, state, p.controls, p.elems, first, last), geometry,
+                       nodes, StepControls(dt_mat, 0.0, eng.mass_scale), eng.out.force, sigma)
     return sigma

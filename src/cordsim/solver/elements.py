@@ -17,6 +17,12 @@ A call processes the part's elements ``first:last``; the engine runs slices on s
 rows, so results do not depend on the thread count. (Not ``prange``: Numba 0.68 parfors reject a
 namedtuple holding arrays, such as the QLV parameters, and drop writes into arrays reached through
 a tuple.) Per element e the kernels write into an :class:`ElementArrays` (global element id).
+
+A kernel takes its inputs as a few named tuples: the part's slice (:class:`PartSlice`), the
+model's reference geometry (:class:`Geometry`), the nodal state (:class:`NodalState`) and the
+cycle's steps (:class:`StepControls`). The kernels and the gather stages take the arrays and
+scalars out of them before their loops, and the vectorised stages take plain arrays and scalars:
+their loops compile to the same code whichever tuple carried them.
 """
 
 from __future__ import annotations
@@ -56,6 +62,56 @@ class ElementControls(NamedTuple):
     q2: float                # linear bulk viscosity coefficient
 
 
+class PartSlice(NamedTuple):
+    """The elements one kernel call processes: ``elems[first:last]`` of a part, with its law."""
+
+    params: NamedTuple       # the law's parameters (cordsim.materials.dispatch.register)
+    state: tuple             # the part's material state, point index last (state_points)
+    controls: ElementControls
+    elems: np.ndarray        # (n,) int64 global ids of the part's elements, in state order
+    first: int
+    last: int
+
+
+class Geometry(NamedTuple):
+    """The model's reference geometry and per-element constants (global node and element id)."""
+
+    hexes: np.ndarray        # (ne, 8) int64 node ids of each element
+    X: np.ndarray            # (nn, 3) reference coordinates, m
+    B: np.ndarray            # (ne, 8, 3) reference mean gradient (reduced element), 1/m
+    V0: np.ndarray           # (ne,) reference volume, m^3
+    gamma: np.ndarray        # (ne, 8, 4) hourglass vectors (reduced; may be empty without one)
+    hg_stiffness: np.ndarray  # (ne,) hourglass spring constant (reduced element), N/m
+    gauss_xi: np.ndarray     # (8, 3) natural coordinates of the Gauss points (hex8.GAUSS_XI)
+
+
+class NodalState(NamedTuple):
+    """The nodal state a cycle starts from (global node id)."""
+
+    x: np.ndarray            # (nn, 3) coordinates at t_n, m
+    v: np.ndarray            # (nn, 3) velocities at t_{n-1/2}, m/s
+
+
+class StepControls(NamedTuple):
+    """The cycle's steps and the mass scaling (global element id)."""
+
+    dt_mat: float            # time since the last material update, s (np.inf: fully relaxed)
+    dt_prev: float           # the step that moved x from t_{n-1}, s (work increment)
+    mass_scale: np.ndarray   # (ne,) density factor of mass scaling
+
+
+class ElementResult(NamedTuple):
+    """One element's scalars of a cycle, from its lane of the block arrays (:func:`_store`)."""
+
+    old_dot: float           # f^n . v dt, the old force's share of the work increment, J
+    sound_speed: float       # the law's sound speed (the largest of the points), m/s
+    stored: float            # elastic stored energy, J
+    hourglass: float         # hourglass spring energy, J
+    rate: float              # effective strain rate, 1/s
+    strain: float            # max principal engineering strain, -
+    dt: float                # stable step without the safety factor, s
+
+
 def new_element_arrays(ne: int) -> ElementArrays:
     """Zeroed per-element arrays for ``ne`` elements."""
     return ElementArrays(np.zeros((ne, 8, 3)), np.full(ne, np.inf), np.zeros(ne), np.zeros(ne),
@@ -76,13 +132,14 @@ def point_rows(formulation: str, slots: np.ndarray) -> np.ndarray:
 
 
 @njit(inline="always", cache=True)
-def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain, dt_e):
+def _store(out, ge, fn, nodal, k, dt_prev, result):
     """Common tail of both kernels for element ``ge`` (lane ``k`` of the block arrays ``fn`` and
-    ``nodal``, :mod:`cordsim.solver.full_block`): status NOT_FINITE if the sound speed ``c`` or a
-    force is not finite, else the force row, the trapezoidal work increment (``old_dot`` =
-    f^n . v dt plus f^{n+1} . v dt), energies, maxima and the element step."""
-    finite = math.isfinite(c)
-    dot = old_dot
+    ``nodal``, :mod:`cordsim.solver.full_block`; its scalars ``result``, an
+    :class:`ElementResult`): status NOT_FINITE if the sound speed or a force is not finite, else
+    the force row, the trapezoidal work increment (f^n . v dt plus f^{n+1} . v dt), energies,
+    maxima and the element step."""
+    finite = math.isfinite(result.sound_speed)
+    dot = result.old_dot
     for a in range(8):
         for d in range(3):
             f = fn[fb.ix(3 * a + d, k)]
@@ -95,18 +152,18 @@ def _store(out, ge, fn, k, nodal, dt_prev, old_dot, c, stored, hg, rate, strain,
         for d in range(3):
             out.force[ge, a, d] = fn[fb.ix(3 * a + d, k)]
     out.work[ge] += 0.5 * dot
-    out.stored[ge] = stored
-    out.hourglass[ge] = hg
-    out.rate_max[ge] = max(out.rate_max[ge], rate)
-    out.strain_max[ge] = max(out.strain_max[ge], strain)
-    out.dt[ge] = dt_e
+    out.stored[ge] = result.stored
+    out.hourglass[ge] = result.hourglass
+    out.rate_max[ge] = max(out.rate_max[ge], result.rate)
+    out.strain_max[ge] = max(out.strain_max[ge], result.strain)
+    out.dt[ge] = result.dt
 
 
 @njit(nogil=True, cache=True)
-def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
-               dt_mat, dt_prev, gauss_xi, out):
-    """One cycle of the ``full`` (2x2x2 + mean dilatation) element over ``elems[first:last]``
-    (state point of the element at position i, Gauss point g: :func:`full_block.point_index`).
+def full_cycle(part, geometry, nodes, step, out):
+    """One cycle of the ``full`` (2x2x2 + mean dilatation) element over the slice ``part``
+    (:class:`PartSlice`; state point of the element at position i, Gauss point g:
+    :func:`full_block.point_index`), into ``out`` (:class:`ElementArrays`).
 
     Blocks of :data:`cordsim.solver.full_block.S` elements, each stage vectorised across the
     block (:mod:`cordsim.solver.full_block`): gather and modal transform, kinematics at the 8
@@ -116,10 +173,10 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
     the writes.
     An inverted element gets status INVERTED and no forces (its points see F = I, so the law
     stays finite; the engine stops the run).
-
-    x: coordinates at t_n; v: velocities at t_{n-1/2}; dt_mat: time since the last material
-    update (np.inf: fully relaxed); dt_prev: the step that moved x from t_{n-1} (work increment).
     """
+    params, state, ctl, elems, first, last = part
+    gauss_xi = geometry.gauss_xi
+    dt_mat, dt_prev = step.dt_mat, step.dt_prev
     nb_max = fb.S
     nodal = np.empty(fb.NODAL_ROWS * nb_max)
     modal = np.empty(fb.NODAL_ROWS * nb_max)
@@ -132,7 +189,7 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
     while i0 < last:  # blocks of the part's aligned runs of S slots (fb.point_index)
         lane0 = i0 % nb_max
         nb = min(nb_max - lane0, last - i0)
-        fb.gather(hexes, elems, i0, nb, X, x, v, out.force, mass_scale, dt_prev, nodal, w)
+        fb.gather(geometry, nodes, step, elems, i0, nb, out.force, nodal, w)
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
             fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
@@ -152,26 +209,23 @@ def full_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, 
             if w[fb.ix(fb.EL_BAD, k)] != 0.0:
                 out.status[ge] = INVERTED
                 continue
-            _store(out, ge, fn, k, nodal, dt_prev, w[fb.ix(fb.EL_OLD_DOT, k)],
-                   w[fb.ix(fb.EL_C, k)], w[fb.ix(fb.EL_STORED, k)], 0.0, w[fb.ix(fb.EL_RATE, k)],
-                   w[fb.ix(fb.EL_STRAIN, k)], w[fb.ix(fb.EL_DT, k)])
+            _store(out, ge, fn, nodal, k, dt_prev, ElementResult(
+                w[fb.ix(fb.EL_OLD_DOT, k)], w[fb.ix(fb.EL_C, k)], w[fb.ix(fb.EL_STORED, k)], 0.0,
+                w[fb.ix(fb.EL_RATE, k)], w[fb.ix(fb.EL_STRAIN, k)], w[fb.ix(fb.EL_DT, k)]))
         i0 += nb
 
 
 @njit(nogil=True, cache=True)
-def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, x, v,
-                  dt_mat, dt_prev, B, V0, gamma, hg_stiffness, out):
-    """One cycle of the ``reduced`` element (1 point + FB stiffness hourglass) over
-    ``elems[first:last]`` (state point of element i: i), in blocks of
+def reduced_cycle(part, geometry, nodes, step, out):
+    """One cycle of the ``reduced`` element (1 point + FB stiffness hourglass) over the slice
+    ``part`` (state point of element i: i), in blocks of
     :data:`cordsim.solver.full_block.S` elements, each stage vectorised across the block
     (:mod:`cordsim.solver.reduced_block`): gather, kinematics, the law at the block's points in
     one call, hourglass displacements, element response and forces; then per element the status
-    and the tail shared with :func:`full_cycle`.
-
-    B, V0, gamma: reference mean gradient, volume and hourglass vectors (global element index);
-    hg_stiffness: per-element hourglass spring constant, N/m. Other arguments as
-    :func:`full_cycle`.
+    and the tail shared with :func:`full_cycle`. Arguments as :func:`full_cycle`.
     """
+    params, state, ctl, elems, first, last = part
+    dt_mat, dt_prev = step.dt_mat, step.dt_prev
     nb_max = fb.S
     nodal = np.empty(fb.NODAL_ROWS * nb_max)
     w = np.empty(rb.N_ROWS * nb_max)
@@ -180,8 +234,8 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
     res = np.empty((N_OUT, nb_max))
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
-        fb.gather(hexes, elems, i0, nb, X, x, v, out.force, mass_scale, dt_prev, nodal, w)
-        rb.gather_reference(elems, i0, nb, B, V0, gamma, hg_stiffness, w)
+        fb.gather(geometry, nodes, step, elems, i0, nb, out.force, nodal, w)
+        rb.gather_reference(geometry, elems, i0, nb, w)
         rb.kinematics(nodal, nb, w, Fs)
         update_block(params, state, i0, nb, Fs, 0, dt_mat, res)
         rb.hourglass(nodal, nb, w)
@@ -192,9 +246,10 @@ def reduced_cycle(params, state, ctl, elems, first, last, mass_scale, hexes, X, 
             if not w[fb.ix(rb.R_J, k)] > 0.0:
                 out.status[ge] = INVERTED
                 continue
-            _store(out, ge, fn, k, nodal, dt_prev, w[fb.ix(fb.EL_OLD_DOT, k)],
-                   w[fb.ix(rb.R_C, k)], w[fb.ix(rb.R_STORED, k)], w[fb.ix(rb.R_HG, k)],
-                   w[fb.ix(rb.R_RATE, k)], w[fb.ix(rb.R_STRAIN, k)], w[fb.ix(rb.R_DT, k)])
+            _store(out, ge, fn, nodal, k, dt_prev, ElementResult(
+                w[fb.ix(fb.EL_OLD_DOT, k)], w[fb.ix(rb.R_C, k)], w[fb.ix(rb.R_STORED, k)],
+                w[fb.ix(rb.R_HG, k)], w[fb.ix(rb.R_RATE, k)], w[fb.ix(rb.R_STRAIN, k)],
+                w[fb.ix(rb.R_DT, k)]))
 
 
 #: the same kernels without the disk cache, for laws whose parameter type is not the package's

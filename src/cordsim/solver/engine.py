@@ -27,9 +27,10 @@ import numpy as np
 from cordsim.materials.dispatch import cacheable, register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
-from cordsim.solver.elements import (INVERTED, ElementControls, full_cycle,
-                                     full_cycle_uncached, new_element_arrays, reduced_cycle,
-                                     reduced_cycle_uncached, state_points)
+from cordsim.solver.elements import (INVERTED, ElementControls, Geometry, NodalState,
+                                     PartSlice, StepControls, full_cycle, full_cycle_uncached,
+                                     new_element_arrays, reduced_cycle, reduced_cycle_uncached,
+                                     state_points)
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.full_block import S as BLOCK
 from cordsim.solver.leapfrog import finish_nodes, kick_velocities, n_chunks
@@ -218,14 +219,15 @@ class Engine:
                     dt_prev: float) -> None:
         m = p.spec.material
         cached = cacheable(m.params)
-        common = (m.params, p.state, p.controls, p.elems, first, last, self.mass_scale,
-                  self.hexes, self.X, self.x, self.v, dt_mat, dt_prev)
         if p.spec.formulation == "full":
             kernel = full_cycle if cached else full_cycle_uncached
-            kernel(*common, hex8.GAUSS_XI, self.out)
         else:
             kernel = reduced_cycle if cached else reduced_cycle_uncached
-            kernel(*common, self.B, self.V0, self.gamma, self.hg_stiffness, self.out)
+        kernel(PartSlice(m.params, p.state, p.controls, p.elems, first, last),
+               Geometry(self.hexes, self.X, self.B, self.V0, self.gamma, self.hg_stiffness,
+                        hex8.GAUSS_XI),
+               NodalState(self.x, self.v), StepControls(dt_mat, dt_prev, self.mass_scale),
+               self.out)
 
     def _run_elements(self, fast: bool, dt_mat: float, dt_prev: float) -> None:
         """Element kernels of every part's every-cycle (``fast``) or macro-step elements at the

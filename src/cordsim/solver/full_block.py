@@ -11,9 +11,12 @@ from :mod:`cordsim.materials.vecmath`. Two rules keep the vector loops fast, eac
 address range, so a vectorised loop needs one run-time overlap check per pair of arrays (with a
 run-time row stride every row is a range of its own, and the hundreds of pairwise checks cost
 more than the loop); and no vectorised loop reads and writes the same element row (sums over the
-Gauss points are taken in separate passes or in registers). The arithmetic of each lane is that
-of one element processed on its own (same operations, same order), so the result does not depend
-on which elements share a block.
+Gauss points are taken in separate passes or in registers). The quantities are therefore
+compile-time row offsets into a few flat arrays (:data:`PT_JXINV`, :data:`EL_L` ...), not named
+arrays (a NamedTuple of views): each view would bring a base pointer and a run-time row stride of
+its own, and with them the pairwise run-time overlap checks that the first rule removes. The
+arithmetic of each lane is that of one element processed on its own (same operations, same
+order), so the result does not depend on which elements share a block.
 
 The kinematics run in the trilinear modal basis (:data:`cordsim.solver.hex8.MODES`): nodal
 coordinates and velocities are transformed once per element into 8 modes, after which each Gauss
@@ -97,10 +100,16 @@ def nx(f, a, i, k):
 
 
 @block
-def gather(hexes, elems, i0, nb, X, x, v, force, mass_scale, dt_prev, nodal, w):
+def gather(geometry, nodes, step, elems, i0, nb, force, nodal, w):
     """Nodal X, x, v of elements ``elems[i0 : i0 + nb]`` into ``nodal``, and the old work term
-    f^n . v dt and the mass-scaling factor into ``w`` (the vectorised stages read only block
-    arrays: an indirect read would leave LLVM unable to bound their accesses)."""
+    f^n . v dt (``force``: f^n by element) and the mass-scaling factor into ``w`` (the
+    vectorised stages read only block arrays: an indirect read would leave LLVM unable to bound
+    their accesses). ``geometry``, ``nodes``, ``step``: :class:`cordsim.solver.elements.Geometry`,
+    :class:`~cordsim.solver.elements.NodalState`, :class:`~cordsim.solver.elements.StepControls`.
+    """
+    hexes, X = geometry.hexes, geometry.X
+    x, v = nodes
+    mass_scale, dt_prev = step.mass_scale, step.dt_prev
     for k in range(nb):
         ge = elems[i0 + k]
         w[ix(EL_MASS_SCALE, k)] = mass_scale[ge]

@@ -42,9 +42,11 @@ N_ROWS = R0 + 126
 
 
 @block
-def gather_reference(elems, i0, nb, B, V0, gamma, hg_stiffness, w):
-    """The reference data of elements ``elems[i0 : i0 + nb]`` (global arrays) into the block's
-    rows: an indirect read left in a vectorised stage would keep it scalar."""
+def gather_reference(geometry, elems, i0, nb, w):
+    """The reference data of elements ``elems[i0 : i0 + nb]`` (``geometry``, a
+    :class:`cordsim.solver.elements.Geometry`) into the block's rows: an indirect read left in a
+    vectorised stage would keep it scalar."""
+    B, V0, gamma, hg_stiffness = geometry.B, geometry.V0, geometry.gamma, geometry.hg_stiffness
     for k in range(nb):
         ge = elems[i0 + k]
         for a in range(8):
