@@ -34,10 +34,10 @@ onstart:
     print(summary(((job.rule.name, " ".join(map(str, job.wildcards_dict.values())))
                    for job in workflow.dag.needrun_jobs()),
                   load_costs("workflow/job_costs.csv"), workflow.cores,
-                  measured=set(CONFIG_FILES) <= MEASURED_CONFIGS), flush=True)
+                  measured=set(COMMON.config_files) <= MEASURED_CONFIGS), flush=True)
 
 
 rule all:
     input:
-        study_targets(),
+        STAGES.targets(),
     default_target: True

@@ -1,5 +1,6 @@
-"""The checks the workflow runs as the Snakefile is read (workflow/rules/common.smk): a bad
-configuration or command line stops `snakemake -n` before the DAG, with one line that names it."""
+"""The checks the workflow runs as the Snakefile is read (cordsim.config.workflow.check_start):
+a bad configuration or command line stops `snakemake -n` before the DAG, with one line that names
+it."""
 
 import re
 import shutil

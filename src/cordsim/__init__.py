@@ -47,8 +47,8 @@ def source_hash(*parts: str) -> str:
     """SHA-256 (16 hex digits) of the code of the named package parts (subpackages or modules,
     relative to the package: ``"solver"``, ``"scenarios/impact.py"``), or of the whole package
     when none is named. Each simulation rule takes the hash of the code its results depend on
-    as a param (workflow/rules/common.smk): a change to that code reruns it, a comment or a
-    docstring does not (:func:`_code`)."""
+    as a param (:class:`cordsim.plan.common.CommonPlan`): a change to that code reruns it, a
+    comment or a docstring does not (:func:`_code`)."""
     digest = hashlib.sha256()
     for root in [_PACKAGE / part for part in parts] or [_PACKAGE]:
         if not root.exists():

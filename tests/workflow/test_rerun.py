@@ -144,13 +144,14 @@ def test_one_value_reruns_exactly_its_downstream_jobs(smoke_dir, tmp_path, chang
 
 
 @pytest.mark.parametrize("module, edit, expected", [
-    # a module of the indentation case (settings, model, run or its metrics: each in
-    # INDENTATION_HASH): the indentation runs, and the gap library's (its hash holds every
-    # scenario) -- no warm-up, whose rerun would rerun every simulation
+    # a module of the indentation case (settings, model, run or its metrics: each in the
+    # indentation hash, cordsim.plan.common): the indentation runs, and the gap library's (its
+    # hash holds every scenario) -- no warm-up, whose rerun would rerun every simulation
     *[(module, "code", {**INDENTATION, **GAP, **REPORT})
       for module in ("scenarios/indentation.py", "scenarios/indentation_settings.py",
                      "scenarios/indentation_model.py", "scenarios/indentation_metrics.py")],
-    # a module of the impact case (settings, model, run or its metrics: each in IMPACT_HASH):
+    # a module of the impact case (settings, model, run or its metrics: each in the impact hash,
+    # cordsim.plan.common):
     # every impact run and relaxation, validation and study alike, all that reads them, and the
     # gap library -- not the LS-DYNA deck (it reads the mesh and its params, no run)
     *[(module, "code", {**{k: v for k, v in IMPACT.items() if k != "lsdyna_deck"}, **STUDIES,

@@ -3,74 +3,36 @@
 # <effect>__<case>__<d|v>_<k>: one job each), the emulators' check against the validation runs,
 # the blind suite (virtual experiments with withheld effects on other meshes, each diagnosed
 # without its truth, then scored), the paper's reported gap as evidence, and -- when a user has
-# placed digitised curves in data/experimental/ -- their diagnosis.
+# placed digitised curves in data/experimental/ -- their diagnosis (cordsim.plan.gap). Each job
+# gets the impact / indentation section, and of gap.library the keys that runs of a channel read
+# (cordsim.gap.library.RUN_SETTINGS), only for the channels of its cases (None or absent
+# otherwise), so that a value of the other channel never reruns it.
 
-import os
-import re
+from cordsim.plan.gap import gap_plan
 
-from cordsim.data.experimental import find_files
-from cordsim.gap.confirm import ROLES as GAP_CONFIRM_ROLES
-from cordsim.gap.fit import model_names
-from cordsim.gap.jobs import impact_section, job_params
-from cordsim.gap.jobs import materials as gap_materials
-from cordsim.gap.library import plan as gap_plan
-from cordsim.gap.library import Case, cases, run_settings
-from cordsim.gap.pipeline import emulator_options
-from cordsim.gap.shipped import sample as shipped_sample
-from cordsim.gap.space import BASELINE, REFINED
-from cordsim.gap.virtual_experiment import trial_ids
+GAP = STAGES.add(gap_plan(config))
 
-GAP = config["gap"]
-GAP_PLAN = gap_plan(GAP, [BASELINE, *GAP["candidates"]])
-GAP_LIBRARY_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)]
-GAP_BLIND = {c["name"]: c for c in GAP["blind"]["cases"]}
-# each library run's job parameters (cordsim.gap.jobs.job_params: also its stamp when shipped)
-GAP_JOBS = {run: job_params(config, entry) for run, entry in GAP_PLAN.items()}
-GAP_MATERIALS = gap_materials(config)
-GAP_HAS_INDENTATION = bool(GAP["cases"]["indentation_rates_per_s"])
-# digitised curves a user placed in data/experimental/{impact,indentation}/ (none ship)
-GAP_USER_CURVES = [os.path.relpath(p) for p in find_files("impact") + find_files("indentation")]
-GAP_REPORT = ["gap_report.json", "gap_report.md", "gap_report.png", "gap_report.pdf"]
-# Each job gets the impact / indentation section, and of gap.library the keys that runs of a
-# channel read (cordsim.gap.library.RUN_SETTINGS), only for the channels of its cases (None or
-# absent otherwise), so that a value of the other channel never reruns it.
-GAP_CHANNELS = sorted({case.channel for case in cases(GAP["cases"])})
-GAP_IMPACT = impact_section(config)
 
 # a blind case's name, in every rule that has one (the Snakemake catalog's global constraint)
 wildcard_constraints:
-    bcase="|".join(re.escape(name) for name in sorted(GAP_BLIND)),
-
-
-if GAP["enabled"]:
-    STAGE_TARGETS.extend([
-        "results/tables/gap_emulator.csv",
-        "results/tables/gap_discrimination.csv",
-        "results/tables/gap_recommendation.csv",
-        "results/tables/gap_blind.csv",
-        "results/tables/gap_blind_confusion.csv",
-        "results/tables/gap_blind_thresholds.csv",
-        *multiext("results/figures/gap_blind", ".png", ".pdf"),
-        "results/tables/gap_paper.csv",
-        *(["results/gap/experimental/gap_report.json"] if GAP_USER_CURVES else []),
-    ])
+    bcase=GAP.blind_pattern,
 
 
 rule gap_library_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{GAP_PLAN[w.run]['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{GAP.library[w.run]['mesh']}.npz",
     output:
         "results/gap/library/{run}.nc",
     params:
         run=lambda w: w.run,
-        case=lambda w: GAP_JOBS[w.run]["case"],
-        point=lambda w: GAP_JOBS[w.run]["point"],
-        impact=lambda w: GAP_JOBS[w.run]["impact"],
-        indentation=lambda w: GAP_JOBS[w.run]["indentation"],
-        library=lambda w: GAP_JOBS[w.run]["library"],
-        materials=lambda w: GAP_JOBS[w.run]["materials"],
-        source_hash=GAP_HASH,
+        case=lambda w: GAP.jobs[w.run]["case"],
+        point=lambda w: GAP.jobs[w.run]["point"],
+        impact=lambda w: GAP.jobs[w.run]["impact"],
+        indentation=lambda w: GAP.jobs[w.run]["indentation"],
+        library=lambda w: GAP.jobs[w.run]["library"],
+        materials=lambda w: GAP.jobs[w.run]["materials"],
+        source_hash=COMMON.gap_hash,
     wildcard_constraints:
         run="[A-Za-z0-9_.]+__(impact|indentation)_[A-Za-z0-9_.]+__[dv]_[0-9]+",
     log:
@@ -92,11 +54,11 @@ rule gap_library_run:
 # (`snakemake ... -- gap_library_artifact`), never an input of another rule
 rule gap_library_artifact:
     input:
-        GAP_LIBRARY_NC,
+        GAP.library_files,
     output:
-        directory(f"data/gap_library/{GAP['library']['artifact']}"),
+        directory(GAP.artifact),
     params:
-        configuration=lambda w: CONFIG_FILES,
+        configuration=COMMON.config_files,
     log:
         "results/logs/gap/library_artifact.log",
     threads: 1
@@ -112,11 +74,11 @@ rule gap_library_artifact:
 # (cordsim.gap.shipped.reverify); a named target like the one above
 rule gap_library_reverify:
     input:
-        [f"results/gap/library/{run}.nc" for run in shipped_sample(GAP_PLAN)],
+        GAP.reverify_files,
     output:
         "results/gap/library_reverified.json",
     params:
-        library=f"data/gap_library/{GAP['library']['artifact']}",
+        library=GAP.artifact,
     log:
         "results/logs/gap/library_reverify.log",
     threads: 1
@@ -128,12 +90,12 @@ rule gap_library_reverify:
 
 rule gap_emulator_check:
     input:
-        GAP_LIBRARY_NC,
+        GAP.library_files,
     output:
         "results/tables/gap_emulator.csv",
     params:
-        nuisance=GAP["nuisance"],
-        emulator=emulator_options(GAP["library"]),
+        nuisance=config["gap"]["nuisance"],
+        emulator=GAP.emulator,
     log:
         "results/logs/gap/emulator_check.log",
     benchmark:
@@ -152,16 +114,16 @@ rule gap_emulator_check:
 # synthetic data; cordsim.gap.discrimination)
 rule gap_discrimination:
     input:
-        GAP_LIBRARY_NC,
+        GAP.library_files,
     output:
         matrix="results/tables/gap_discrimination.csv",
         recommendation="results/tables/gap_recommendation.csv",
     params:
-        diagnosis=GAP["diagnosis"],
-        candidates=GAP["candidates"],
-        nuisance=GAP["nuisance"],
-        emulator=emulator_options(GAP["library"]),
-        discrimination=GAP["discrimination"],
+        diagnosis=config["gap"]["diagnosis"],
+        candidates=config["gap"]["candidates"],
+        nuisance=config["gap"]["nuisance"],
+        emulator=GAP.emulator,
+        discrimination=config["gap"]["discrimination"],
     log:
         "results/logs/gap/discrimination.log",
     benchmark:
@@ -179,24 +141,23 @@ rule gap_discrimination:
 rule gap_virtual:
     input:
         warmup=NUMBA_WARMUP,
-        impact_mesh=f"results/meshes/{GAP['virtual']['impact_mesh']}.npz",
-        indentation_mesh=([f"results/meshes/{GAP['virtual']['indentation_mesh']}.npz"]
-                          if GAP_HAS_INDENTATION else []),
+        impact_mesh=GAP.virtual_impact_mesh,
+        indentation_mesh=GAP.virtual_indentation_mesh,
     output:
         experiment=directory("results/gap/blind/{bcase}/experiment"),
         truth="results/gap/blind/{bcase}/truth/truth.json",
     params:
         name=lambda w: w.bcase,
-        effects=lambda w: GAP_BLIND[w.bcase]["effects"],
-        seed=lambda w: GAP_BLIND[w.bcase]["seed"],
-        cases=GAP["cases"],
-        nuisance=GAP["nuisance"],
-        virtual=GAP["virtual"],
-        impact=GAP_IMPACT if GAP["cases"]["impact_pellets"] else None,
-        indentation=config["indentation"] if GAP_HAS_INDENTATION else None,
-        library=run_settings(GAP["library"], GAP_CHANNELS),
-        materials=GAP_MATERIALS,
-        source_hash=GAP_HASH,
+        effects=lambda w: GAP.blind[w.bcase]["effects"],
+        seed=lambda w: GAP.blind[w.bcase]["seed"],
+        cases=config["gap"]["cases"],
+        nuisance=config["gap"]["nuisance"],
+        virtual=config["gap"]["virtual"],
+        impact=GAP.virtual_impact,
+        indentation=GAP.virtual_indentation,
+        library=GAP.virtual_library,
+        materials=GAP.materials,
+        source_hash=COMMON.gap_hash,
     log:
         "results/logs/gap/virtual/{bcase}.log",
     benchmark:
@@ -211,20 +172,16 @@ rule gap_virtual:
         "../scripts/gap_virtual.py"
 
 
-GAP_DIAGNOSIS_PARAMS = dict(diagnosis=GAP["diagnosis"], candidates=GAP["candidates"],
-                            nuisance=GAP["nuisance"], emulator=emulator_options(GAP["library"]))
-
-
 rule gap_diagnose_blind:
     input:
         experiment="results/gap/blind/{bcase}/experiment",  # never the truth/ folder
-        library=GAP_LIBRARY_NC,
+        library=GAP.library_files,
     output:
         json="results/gap/blind/{bcase}/report/gap_report.json",
-        other=[f"results/gap/blind/{{bcase}}/report/{f}" for f in GAP_REPORT[1:]],
+        other=GAP.blind_report_files,
     params:
         experiment_dir=lambda w: f"results/gap/blind/{w.bcase}/experiment",
-        **GAP_DIAGNOSIS_PARAMS,
+        **GAP.diagnosis_params,
     log:
         "results/logs/gap/diagnose/{bcase}.log",
     benchmark:
@@ -241,14 +198,14 @@ rule gap_diagnose_blind:
 
 rule gap_diagnose_experimental:
     input:
-        curves=GAP_USER_CURVES,
-        library=GAP_LIBRARY_NC,
+        curves=GAP.user_curves,
+        library=GAP.library_files,
     output:
         json="results/gap/experimental/gap_report.json",
-        other=[f"results/gap/experimental/{f}" for f in GAP_REPORT[1:]],
+        other=GAP.experimental_report_files,
     params:
         experiment_dir="data/experimental",
-        **GAP_DIAGNOSIS_PARAMS,
+        **GAP.diagnosis_params,
     log:
         "results/logs/gap/diagnose/experimental.log",
     benchmark:
@@ -266,37 +223,24 @@ rule gap_diagnose_experimental:
 # The finite-element model as the judge of each blind diagnosis (cordsim.gap.confirm): its
 # baseline and best candidate simulated at their fitted values on every trial of the data
 # (each its own specimen), on the library's meshes; the gap before and after from those runs
-GAP_CASE_KEYS = [case.key for case in cases(GAP["cases"])]
-GAP_TRIALS = {case.key: trial_ids(case, GAP["virtual"]["n_trials"])
-              for case in cases(GAP["cases"])}
-GAP_CONFIRM_RUNS = [f"{role}__{case}__{trial}" for role in GAP_CONFIRM_ROLES
-                    for case in GAP_CASE_KEYS for trial in GAP_TRIALS[case]]
-# the library runs the discretisation mode is emulated from (the baseline and its refinement)
-GAP_MODE_NC = [f"results/gap/library/{run}.nc" for run in sorted(GAP_PLAN)
-               if GAP_PLAN[run]["effect"] in (BASELINE, REFINED)]
-GAP_LIBRARY_MESH = {channel: GAP["library"].get(f"{channel}_mesh")
-                    for channel in ("impact", "indentation")}
-
-
 rule gap_confirm_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{GAP_LIBRARY_MESH[Case.from_key(w.case).channel]}.npz",
+        mesh=lambda w: GAP.confirm[w.case]["mesh"],
         report="results/gap/blind/{bcase}/report/gap_report.json",
     output:
         "results/gap/blind/{bcase}/confirm/{role}__{case}__{trial}.nc",
     params:
-        impact=lambda w: GAP_IMPACT if w.case.startswith("impact_") else None,
-        indentation=lambda w: (config["indentation"] if w.case.startswith("indentation_")
-                               else None),
-        library=lambda w: run_settings(GAP["library"], [Case.from_key(w.case).channel]),
-        materials=GAP_MATERIALS,
-        nuisance=GAP["nuisance"],
-        source_hash=GAP_HASH,
+        impact=lambda w: GAP.confirm[w.case]["impact"],
+        indentation=lambda w: GAP.confirm[w.case]["indentation"],
+        library=lambda w: GAP.confirm[w.case]["library"],
+        materials=GAP.materials,
+        nuisance=config["gap"]["nuisance"],
+        source_hash=COMMON.gap_hash,
     wildcard_constraints:
-        role="|".join(GAP_CONFIRM_ROLES),
-        case="|".join(re.escape(key) for key in GAP_CASE_KEYS),
-        trial="|".join(sorted({re.escape(t) for ids in GAP_TRIALS.values() for t in ids})),
+        role=GAP.role_pattern,
+        case=GAP.case_pattern,
+        trial=GAP.trial_pattern,
     log:
         "results/logs/gap/confirm/{bcase}/{role}__{case}__{trial}.log",
     benchmark:
@@ -315,15 +259,15 @@ rule gap_confirm:
     input:
         experiment="results/gap/blind/{bcase}/experiment",
         report="results/gap/blind/{bcase}/report/gap_report.json",
-        runs=[f"results/gap/blind/{{bcase}}/confirm/{run}.nc" for run in GAP_CONFIRM_RUNS],
-        mode_runs=GAP_MODE_NC,
+        runs=GAP.confirm_files,
+        mode_runs=GAP.mode_files,
     output:
         "results/gap/blind/{bcase}/report/fe_confirmation.json",
     params:
         experiment_dir=lambda w: f"results/gap/blind/{w.bcase}/experiment",
-        split_compression=GAP["diagnosis"]["split_compression"],
-        nuisance=GAP["nuisance"],
-        emulator=emulator_options(GAP["library"]),
+        split_compression=config["gap"]["diagnosis"]["split_compression"],
+        nuisance=config["gap"]["nuisance"],
+        emulator=GAP.emulator,
     log:
         "results/logs/gap/confirm/{bcase}.log",
     benchmark:
@@ -340,10 +284,9 @@ rule gap_confirm:
 
 rule gap_blind_summary:
     input:
-        reports=[f"results/gap/blind/{name}/report/gap_report.json" for name in sorted(GAP_BLIND)],
-        truths=[f"results/gap/blind/{name}/truth/truth.json" for name in sorted(GAP_BLIND)],
-        confirmations=[f"results/gap/blind/{name}/report/fe_confirmation.json"
-                       for name in sorted(GAP_BLIND)],
+        reports=GAP.blind_reports,
+        truths=GAP.blind_truths,
+        confirmations=GAP.blind_confirmations,
     output:
         table="results/tables/gap_blind.csv",
         confusion="results/tables/gap_blind_confusion.csv",
@@ -355,8 +298,8 @@ rule gap_blind_summary:
         brier="results/tables/gap_benchmark_brier.csv",
         benchmark_figure=multiext("results/figures/gap_benchmark", ".png", ".pdf"),
     params:
-        cases=sorted(GAP_BLIND),
-        threshold_sweep=GAP["blind"]["threshold_sweep"],
+        cases=GAP.blind_names,
+        threshold_sweep=config["gap"]["blind"]["threshold_sweep"],
     log:
         "results/logs/gap/blind_summary.log",
     benchmark:
@@ -373,19 +316,19 @@ rule gap_blind_summary:
 
 rule gap_paper:
     input:
-        library=GAP_LIBRARY_NC,
+        library=GAP.library_files,
         paper="data/paper/reported.csv",
     output:
         "results/tables/gap_paper.csv",
     params:
         # every candidate and, as the diagnosis ranks them, every pair
-        models=model_names(GAP["candidates"], GAP["diagnosis"]["pairs"])[1:],
-        nuisance=GAP["nuisance"],
-        emulator=emulator_options(GAP["library"]),
-        split_compression=GAP["diagnosis"]["split_compression"],
+        models=GAP.paper_models,
+        nuisance=config["gap"]["nuisance"],
+        emulator=GAP.emulator,
+        split_compression=config["gap"]["diagnosis"]["split_compression"],
         max_compression=config["indentation"]["final_compression"],  # the experiments' range
-        seed=GAP["diagnosis"]["seed"],
-        **GAP["paper"],
+        seed=config["gap"]["diagnosis"]["seed"],
+        **config["gap"]["paper"],
     log:
         "results/logs/gap/paper.log",
     benchmark:

@@ -6,67 +6,34 @@
 # the digitised trials where present and the impact mesh's element counts) and each validation
 # run's field frames for ParaView (results/fields/<run>.xdmf).
 
-import os
+from cordsim.plan.impact import impact_plan
 
-from cordsim.data.experimental import find_files
-from cordsim.data.paper import load_table
-from cordsim.plan.impact import plan, relax_group, relax_groups
-from cordsim.studies.impact import impact_run_resources
-
-IMP = config["impact"]
-IMP_PLAN = plan(IMP, config["materials"], load_table("velocities"))
-IMP_DEFAULT_READING = config["materials"]["cord"]["viscoelastic"]["reading"]
-IMP_DEFAULT_RUNS = sorted(r for r, p in IMP_PLAN.items() if p["reading"] == IMP_DEFAULT_READING)
-# digitised Persson (2009) trials a user placed in data/experimental/impact/ (none ship)
-IMP_CURVES = [os.path.relpath(p) for p in find_files("impact")]
-IMP_FIGURES = ["fig7", "fig8", "fig9", "fig12", "fig13"]
-IMP_ALL_NC = [f"results/impact/{run}.nc" for run in sorted(IMP_PLAN)]
-IMP_DEFAULT_NC = [f"results/impact/{run}.nc" for run in IMP_DEFAULT_RUNS]
-
-# the LS-DYNA deck of each validation run in the default reading, by pellet
-IMP_DECKS = {IMP_PLAN[run]["pellet"]: run for run in IMP_DEFAULT_RUNS}
-
-STAGE_TARGETS.extend([
-    "results/tables/impact_runs.csv",
-    "results/tables/qlv_reading.csv",
-    *[f"results/figures/{fig}{ext}" for fig in IMP_FIGURES for ext in (".png", ".pdf")],
-    *[f"results/lsdyna/impact_{pellet}.k" for pellet in sorted(IMP_DECKS)],
-    *[f"results/fields/{run}.xdmf" for run in sorted(IMP_PLAN)],
-])
-REPRODUCTION_PARTS.append("results/tables/reproduction/impact.csv")
-
-
-# Every impact simulation: run name -> IMP_PLAN's spec plus its mesh. The validation runs are
-# these; stages included later (studies.smk) add their variants (another mesh, velocity or pia
-# material) before the DAG is built, so impact_run looks runs up by name, not by pattern (an
-# unplanned name stops the DAG with a KeyError naming it).
-IMP_RUNS = {run: {**spec, "mesh": IMP["mesh"]} for run, spec in IMP_PLAN.items()}
-
-# a relaxation's cluster resources, by its mesh (a lambda: its group is known once IMP_RUNS is
-# complete, after the studies stage added its runs)
-RELAX_COST = lambda w: impact_run_resources(MESHES[relax_groups(IMP_RUNS)[w.group]["mesh"]])
+# Every impact simulation is a job of rule impact_run, looked up by name among every stage's runs
+# (IMPACT.run): the validation runs and those studies.smk adds (another mesh, velocity or pia
+# material); an unplanned name stops the DAG with a KeyError naming it.
+IMPACT = STAGES.add(impact_plan(config, STAGES, MESHES.catalogue))
 
 
 rule impact_relax:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{relax_groups(IMP_RUNS)[w.group]['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{IMPACT.relaxation(w.group)['mesh']}.npz",
     output:
         "results/impact/relaxed/{group}.nc",
     params:
-        materials=lambda w: relax_groups(IMP_RUNS)[w.group]["materials"],
-        section=lambda w: relax_groups(IMP_RUNS)[w.group]["section"],
-        source_hash=IMPACT_HASH,
+        materials=lambda w: IMPACT.relaxation(w.group)["materials"],
+        section=lambda w: IMPACT.relaxation(w.group)["section"],
+        source_hash=COMMON.impact_hash,
     wildcard_constraints:
         group=r"[A-Za-z0-9_.]+",
     log:
         "results/logs/impact/relaxed/{group}.log",
     benchmark:
         "results/benchmarks/impact/relaxed/{group}.tsv"
-    threads: lambda w: RELAX_COST(w)["threads"]
+    threads: lambda w: IMPACT.relax_resources(w.group)["threads"]
     resources:
-        mem_mb=lambda w: RELAX_COST(w)["mem_mb"],
-        runtime=lambda w: RELAX_COST(w)["runtime"],
+        mem_mb=lambda w: IMPACT.relax_resources(w.group)["mem_mb"],
+        runtime=lambda w: IMPACT.relax_resources(w.group)["runtime"],
     conda:
         "../envs/cordsim.yaml"
     script:
@@ -76,28 +43,28 @@ rule impact_relax:
 rule impact_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{IMP_RUNS[w.run]['mesh']}.npz",
-        relaxed=lambda w: f"results/impact/relaxed/{relax_group(IMP_RUNS[w.run])}.nc",
+        mesh=lambda w: f"results/meshes/{IMPACT.run(w.run)['mesh']}.npz",
+        relaxed=lambda w: f"results/impact/relaxed/{IMPACT.relax_group(w.run)}.nc",
     output:
         nc="results/impact/{run}.nc",
         # temporary: deleted once its XDMF is written (or at once, for a run that takes none)
         frames=temp("results/impact/frames/{run}.nc"),
     params:
         run=lambda w: w.run,
-        pellet=lambda w: IMP_RUNS[w.run]["pellet"],
-        section=lambda w: IMP_RUNS[w.run]["section"],
-        materials=lambda w: IMP_RUNS[w.run]["materials"],
-        source_hash=IMPACT_HASH,
+        pellet=lambda w: IMPACT.run(w.run)["pellet"],
+        section=lambda w: IMPACT.run(w.run)["section"],
+        materials=lambda w: IMPACT.run(w.run)["materials"],
+        source_hash=COMMON.impact_hash,
     wildcard_constraints:
         run=r"[A-Za-z0-9_.]+",
     log:
         "results/logs/impact/{run}.log",
     benchmark:
         "results/benchmarks/impact/{run}.tsv"
-    threads: lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["threads"]
+    threads: lambda w: IMPACT.run_resources(w.run)["threads"]
     resources:  # by the run's mesh: a 0.2 mm run costs ~256x a 0.8 mm one
-        mem_mb=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["mem_mb"],
-        runtime=lambda w: impact_run_resources(MESHES[IMP_RUNS[w.run]["mesh"]])["runtime"],
+        mem_mb=lambda w: IMPACT.run_resources(w.run)["mem_mb"],
+        runtime=lambda w: IMPACT.run_resources(w.run)["runtime"],
     conda:
         "../envs/cordsim.yaml"
     script:
@@ -108,12 +75,12 @@ rule impact_run:
 rule impact_fields:
     input:
         frames="results/impact/frames/{run}.nc",
-        mesh=lambda w: f"results/meshes/{IMP_RUNS[w.run]['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{IMPACT.run(w.run)['mesh']}.npz",
     output:
         xdmf="results/fields/{run}.xdmf",
         h5="results/fields/{run}.h5",
     wildcard_constraints:
-        run="|".join(sorted(IMP_PLAN)),
+        run=IMPACT.run_pattern,
     log:
         "results/logs/impact/fields_{run}.log",
     benchmark:
@@ -127,16 +94,16 @@ rule impact_fields:
 
 rule lsdyna_deck:
     input:
-        mesh=lambda w: f"results/meshes/{IMP_RUNS[IMP_DECKS[w.pellet]]['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{IMPACT.deck_run(w.pellet)['mesh']}.npz",
     output:
         "results/lsdyna/impact_{pellet}.k",
     params:
         pellet=lambda w: w.pellet,
-        run=lambda w: IMP_DECKS[w.pellet],
-        section=lambda w: IMP_RUNS[IMP_DECKS[w.pellet]]["section"],
-        materials=lambda w: IMP_RUNS[IMP_DECKS[w.pellet]]["materials"],
+        run=lambda w: IMPACT.decks[w.pellet],
+        section=lambda w: IMPACT.deck_run(w.pellet)["section"],
+        materials=lambda w: IMPACT.deck_run(w.pellet)["materials"],
     wildcard_constraints:
-        pellet="|".join(sorted(IMP_DECKS)),
+        pellet=IMPACT.deck_pattern,
     log:
         "results/logs/impact/lsdyna_{pellet}.log",
     benchmark:
@@ -150,11 +117,11 @@ rule lsdyna_deck:
 
 rule impact_runs_table:
     input:
-        IMP_ALL_NC,
+        IMPACT.run_files,
     output:
         "results/tables/impact_runs.csv",
     params:
-        runs=sorted(IMP_PLAN),
+        runs=IMPACT.run_names,
     log:
         "results/logs/impact/runs_table.log",
     benchmark:
@@ -168,12 +135,12 @@ rule impact_runs_table:
 
 rule impact_qlv_reading:
     input:
-        runs=IMP_ALL_NC,
+        runs=IMPACT.run_files,
         paper="data/paper/reported.csv",
     output:
         "results/tables/qlv_reading.csv",
     params:
-        runs=sorted(IMP_PLAN),
+        runs=IMPACT.run_names,
     log:
         "results/logs/impact/qlv_reading.log",
     benchmark:
@@ -187,14 +154,14 @@ rule impact_qlv_reading:
 
 rule impact_reproduction:
     input:
-        runs=IMP_DEFAULT_NC,
-        curves=IMP_CURVES,
-        mesh_quality=f"results/meshes/quality/{IMP['mesh']}.csv",
+        runs=IMPACT.default_files,
+        curves=IMPACT.curves,
+        mesh_quality=IMPACT.mesh_quality,
         paper="data/paper/reported.csv",
     output:
         "results/tables/reproduction/impact.csv",
     params:
-        runs=IMP_DEFAULT_RUNS,
+        runs=IMPACT.default_runs,
     log:
         "results/logs/impact/reproduction.log",
     benchmark:
@@ -208,19 +175,19 @@ rule impact_reproduction:
 
 rule impact_figure:
     input:
-        runs=IMP_DEFAULT_NC,
-        curves=IMP_CURVES,
+        runs=IMPACT.default_files,
+        curves=IMPACT.curves,
         paper="data/paper/reported.csv",
     output:
         multiext("results/figures/{fig}", ".png", ".pdf"),
     params:
         figure=lambda w: w.fig,
-        runs=IMP_DEFAULT_RUNS,
-        reading=IMP_DEFAULT_READING,
-        rate_threshold_per_s=IMP["rate_threshold_per_s"],
-        plot_source=PLOT_HASH["impact"],
+        runs=IMPACT.default_runs,
+        reading=IMPACT.default_reading,
+        rate_threshold_per_s=config["impact"]["rate_threshold_per_s"],
+        plot_source=COMMON.plot_hash["impact"],
     wildcard_constraints:
-        fig="|".join(IMP_FIGURES),
+        fig=IMPACT.figure_pattern,
     log:
         "results/logs/impact/{fig}.log",
     benchmark:

@@ -1,46 +1,27 @@
 # Indentation stage: the Fradet et al. (2016) transverse indentation case. Every run
 # (three rates x both QLV readings on the study mesh, the mesh study, the mass-scaling check) is
 # named by cordsim.plan.indentation.plan; then the mesh-study table, the runs table (cost,
-# inertia), the mass-scaling check, Fig. 6 and this case's reproduction rows.
+# inertia), the mass-scaling check, Fig. 6 and this case's reproduction rows
+# (cordsim.plan.indentation.indentation_plan).
 
-import os
-import re
+from cordsim.plan.indentation import indentation_plan
 
-from cordsim.data.experimental import find_files
-from cordsim.plan.indentation import plan
-
-IND = config["indentation"]
-IND_PLAN = plan(IND, config["materials"])
-IND_DEFAULT_READING = config["materials"]["cord"]["viscoelastic"]["reading"]
-# digitised Fradet 2016 curves a user placed in data/experimental/indentation/ (none ship)
-IND_CURVES = [os.path.relpath(p) for p in find_files("indentation")]
-IND_MAIN_KEYS = sorted(IND_PLAN.main)
-IND_DEFAULT_RATES = sorted(r for r, reading in IND_PLAN.main if reading == IND_DEFAULT_READING)
-IND_NC = "results/indentation/{}.nc"  # one run's dataset, by run name
-
-
-STAGE_TARGETS.extend([
-    "results/tables/indentation_convergence.csv",
-    "results/tables/indentation_runs.csv",
-    "results/tables/indentation_mass_scaling.csv",
-    *multiext("results/figures/fig6", ".png", ".pdf"),
-])
-REPRODUCTION_PARTS.append("results/tables/reproduction/indentation.csv")
+INDENTATION = STAGES.add(indentation_plan(config))
 
 
 rule indentation_run:
     input:
         warmup=NUMBA_WARMUP,
-        mesh=lambda w: f"results/meshes/{IND_PLAN.runs[w.run]['mesh']}.npz",
+        mesh=lambda w: f"results/meshes/{INDENTATION.runs[w.run]['mesh']}.npz",
     output:
         "results/indentation/{run}.nc",
     params:
         run=lambda w: w.run,
-        setup=lambda w: IND_PLAN.runs[w.run]["setup"],
-        materials=lambda w: IND_PLAN.runs[w.run]["materials"],
-        source_hash=INDENTATION_HASH,
+        setup=lambda w: INDENTATION.runs[w.run]["setup"],
+        materials=lambda w: INDENTATION.runs[w.run]["materials"],
+        source_hash=COMMON.indentation_hash,
     wildcard_constraints:
-        run="|".join(re.escape(name) for name in sorted(IND_PLAN.runs)),
+        run=INDENTATION.run_pattern,
     log:
         "results/logs/indentation/{run}.log",
     benchmark:
@@ -54,11 +35,11 @@ rule indentation_run:
 
 rule indentation_runs_table:
     input:
-        [IND_NC.format(name) for name in sorted(IND_PLAN.runs)],
+        INDENTATION.run_files,
     output:
         "results/tables/indentation_runs.csv",
     params:
-        runs=sorted(IND_PLAN.runs),
+        runs=INDENTATION.run_names,
     log:
         "results/logs/indentation/runs_table.log",
     benchmark:
@@ -72,11 +53,11 @@ rule indentation_runs_table:
 
 rule indentation_convergence:
     input:
-        [IND_NC.format(name) for name in IND_PLAN.mesh_study.values()],
+        INDENTATION.convergence_files,
     output:
         "results/tables/indentation_convergence.csv",
     params:
-        compressions=IND["mesh_study"]["compressions"],
+        compressions=config["indentation"]["mesh_study"]["compressions"],
     log:
         "results/logs/indentation/convergence.log",
     benchmark:
@@ -90,12 +71,12 @@ rule indentation_convergence:
 
 rule indentation_mass_scaling:
     input:
-        scaled=IND_NC.format(IND_PLAN.mass_check[0]),
-        reference=IND_NC.format(IND_PLAN.mass_check[1]),
+        scaled=INDENTATION.mass_scaling_files[0],
+        reference=INDENTATION.mass_scaling_files[1],
     output:
         "results/tables/indentation_mass_scaling.csv",
     params:
-        checkpoint=IND["mass_scaling_check"]["checkpoint_compression"],
+        checkpoint=config["indentation"]["mass_scaling_check"]["checkpoint_compression"],
     log:
         "results/logs/indentation/mass_scaling.log",
     benchmark:
@@ -109,15 +90,15 @@ rule indentation_mass_scaling:
 
 rule fig6:
     input:
-        runs=[IND_NC.format(IND_PLAN.main[key]) for key in IND_MAIN_KEYS],
-        curves=IND_CURVES,
+        runs=INDENTATION.main_files,
+        curves=INDENTATION.curves,
         paper="data/paper/reported.csv",
     output:
         multiext("results/figures/fig6", ".png", ".pdf"),
     params:
-        run_keys=IND_MAIN_KEYS,
-        default_reading=IND_DEFAULT_READING,
-        plot_source=PLOT_HASH["indentation"],
+        run_keys=INDENTATION.main_keys,
+        default_reading=INDENTATION.default_reading,
+        plot_source=COMMON.plot_hash["indentation"],
     log:
         "results/logs/indentation/fig6.log",
     benchmark:
@@ -131,14 +112,13 @@ rule fig6:
 
 rule indentation_reproduction:
     input:
-        runs=[IND_NC.format(IND_PLAN.main[(rate, IND_DEFAULT_READING)])
-              for rate in IND_DEFAULT_RATES],
-        curves=IND_CURVES,
+        runs=INDENTATION.default_files,
+        curves=INDENTATION.curves,
         paper="data/paper/reported.csv",
     output:
         "results/tables/reproduction/indentation.csv",
     params:
-        rates=IND_DEFAULT_RATES,
+        rates=INDENTATION.default_rates,
         quantities={
             "pia_area_fraction": "indentation_0.13_mm",
             "indentation_within_one_sd_limit_compression": "all_rates",

@@ -1,51 +1,30 @@
 # Materials stage: single-element responses of the Table 1 models, the material fits
 # (on digitised curves in data/experimental/ when present, otherwise on virtual curves generated
-# from Table 1 and labelled virtual), Table 1 fitted vs paper, and Figs 4-5.
+# from Table 1 and labelled virtual), Table 1 fitted vs paper, and Figs 4-5
+# (cordsim.plan.materials).
 
-import os
+from cordsim.plan.materials import KIND, materials_plan
 
-from cordsim.data.experimental import find_files
-
-SE = config["single_element"]
-FIT = config["fitting"]
-RATE_TAGS = [f"{r:g}" for r in SE["cord_rates_per_s"]]
-KIND = {"cord": "cord_compression", "pia": "pia_tension"}
-# Digitised curves a user placed in data/experimental/<kind>/ (none ship), else virtual ones.
-EXPERIMENTAL = "data/experimental"
-USER_CURVES = {part: [os.path.relpath(p) for p in find_files(kind, EXPERIMENTAL)]
-               for part, kind in KIND.items()}
-VIRTUAL_CURVES = {
-    "cord": expand("results/virtual/cord_compression/rate_{rate}.csv", rate=RATE_TAGS),
-    "pia": [f"results/virtual/pia_tension/rate_{SE['pia_rate_per_s']:g}.csv"],
-}
-CURVES = {part: USER_CURVES[part] or VIRTUAL_CURVES[part] for part in KIND}
-
-STAGE_TARGETS.extend([
-    "results/tables/table1.csv",
-    *expand("results/figures/{fig}.{ext}", fig=["fig4", "fig5"], ext=["png", "pdf"]),
-    *expand("results/single_element/cord_{reading}.nc", reading=SE["readings"]),
-    "results/single_element/pia.nc",
-])
-REPRODUCTION_PARTS.append("results/tables/reproduction/materials.csv")
+MATERIALS = STAGES.add(materials_plan(config))
 
 
 wildcard_constraints:
-    reading="overstress|normalized",
-    part="cord|pia",
+    reading=MATERIALS.reading_pattern,
+    part=MATERIALS.part_pattern,
 
 
 rule virtual_cord_curves:
     input:
         NUMBA_WARMUP,
     output:
-        VIRTUAL_CURVES["cord"],
+        MATERIALS.virtual_curves["cord"],
     params:
         spec=config["materials"]["cord"],
-        rates_per_s=SE["cord_rates_per_s"],
-        final_strain=SE["cord_final_strain"],
-        virtual=FIT["virtual"],
-        n_steps=SE["n_steps"],
-        source_hash=MATERIAL_HASH,
+        rates_per_s=config["single_element"]["cord_rates_per_s"],
+        final_strain=config["single_element"]["cord_final_strain"],
+        virtual=config["fitting"]["virtual"],
+        n_steps=config["single_element"]["n_steps"],
+        source_hash=COMMON.material_hash,
     log:
         "results/logs/materials/virtual_cord_curves.log",
     benchmark:
@@ -61,14 +40,14 @@ rule virtual_pia_curves:
     input:
         NUMBA_WARMUP,
     output:
-        VIRTUAL_CURVES["pia"],
+        MATERIALS.virtual_curves["pia"],
     params:
         spec=config["materials"]["pia"],
-        rates_per_s=[SE["pia_rate_per_s"]],
-        final_strain=SE["pia_final_strain"],
-        virtual=FIT["virtual"],
-        n_steps=SE["n_steps"],
-        source_hash=MATERIAL_HASH,
+        rates_per_s=[config["single_element"]["pia_rate_per_s"]],
+        final_strain=config["single_element"]["pia_final_strain"],
+        virtual=config["fitting"]["virtual"],
+        n_steps=config["single_element"]["n_steps"],
+        source_hash=COMMON.material_hash,
     log:
         "results/logs/materials/virtual_pia_curves.log",
     benchmark:
@@ -83,8 +62,8 @@ rule virtual_pia_curves:
 rule fit_material:
     input:
         warmup=NUMBA_WARMUP,
-        curves=lambda w: CURVES[w.part],
-        schema=lambda w: f"{EXPERIMENTAL}/schema/{KIND[w.part]}.json",
+        curves=lambda w: MATERIALS.curves[w.part],
+        schema=lambda w: MATERIALS.schemas[w.part],
     output:
         fit="results/fits/{part}.json",
         model="results/fits/{part}_model.nc",
@@ -92,8 +71,8 @@ rule fit_material:
         part=lambda w: w.part,
         kind=lambda w: KIND[w.part],
         spec=lambda w: config["materials"][w.part],
-        fitting=FIT,
-        source_hash=MATERIAL_HASH,
+        fitting=config["fitting"],
+        source_hash=COMMON.material_hash,
     log:
         "results/logs/materials/fit_{part}.log",
     benchmark:
@@ -112,14 +91,11 @@ rule single_element_cord:
         "results/single_element/cord_{reading}.nc",
     params:
         # the cord spec with its QLV reading replaced: both readings are written
-        spec=lambda w: {
-            **config["materials"]["cord"],
-            "viscoelastic": {**config["materials"]["cord"]["viscoelastic"], "reading": w.reading},
-        },
-        rates_per_s=SE["cord_rates_per_s"],
-        final_strain=SE["cord_final_strain"],
-        n_steps=SE["n_steps"],
-        source_hash=MATERIAL_HASH,
+        spec=lambda w: MATERIALS.cord_specs[w.reading],
+        rates_per_s=config["single_element"]["cord_rates_per_s"],
+        final_strain=config["single_element"]["cord_final_strain"],
+        n_steps=config["single_element"]["n_steps"],
+        source_hash=COMMON.material_hash,
     log:
         "results/logs/materials/single_element_cord_{reading}.log",
     benchmark:
@@ -138,10 +114,10 @@ rule single_element_pia:
         "results/single_element/pia.nc",
     params:
         spec=config["materials"]["pia"],
-        rates_per_s=[SE["pia_rate_per_s"]],
-        final_strain=SE["pia_final_strain"],
-        n_steps=SE["n_steps"],
-        source_hash=MATERIAL_HASH,
+        rates_per_s=[config["single_element"]["pia_rate_per_s"]],
+        final_strain=config["single_element"]["pia_final_strain"],
+        n_steps=config["single_element"]["n_steps"],
+        source_hash=COMMON.material_hash,
     log:
         "results/logs/materials/single_element_pia.log",
     benchmark:
@@ -163,7 +139,7 @@ rule table1:
     params:
         parts=["cord", "pia"],
         # the material the virtual curves came from (absent for parts fitted to user data)
-        truth={p: config["materials"][p] for p in KIND if not USER_CURVES[p]},
+        truth=MATERIALS.truth,
     log:
         "results/logs/materials/table1.log",
     benchmark:
@@ -194,17 +170,17 @@ rule materials_reproduction:
 
 rule fig4:
     input:
-        curves=CURVES["cord"],
-        schema=f"{EXPERIMENTAL}/schema/cord_compression.json",
-        table1=expand("results/single_element/cord_{reading}.nc", reading=SE["readings"]),
+        curves=MATERIALS.curves["cord"],
+        schema=MATERIALS.schemas["cord"],
+        table1=MATERIALS.cord_single_element,
         fit="results/fits/cord.json",
         model="results/fits/cord_model.nc",
     output:
         multiext("results/figures/fig4", ".png", ".pdf"),
     params:
-        readings=SE["readings"],
+        readings=config["single_element"]["readings"],
         default_reading=config["materials"]["cord"]["viscoelastic"]["reading"],
-        plot_source=PLOT_HASH["materials"],
+        plot_source=COMMON.plot_hash["materials"],
     log:
         "results/logs/materials/fig4.log",
     benchmark:
@@ -218,15 +194,15 @@ rule fig4:
 
 rule fig5:
     input:
-        curves=CURVES["pia"],
-        schema=f"{EXPERIMENTAL}/schema/pia_tension.json",
+        curves=MATERIALS.curves["pia"],
+        schema=MATERIALS.schemas["pia"],
         table1="results/single_element/pia.nc",
         fit="results/fits/pia.json",
         model="results/fits/pia_model.nc",
     output:
         multiext("results/figures/fig5", ".png", ".pdf"),
     params:
-        plot_source=PLOT_HASH["materials"],
+        plot_source=COMMON.plot_hash["materials"],
     log:
         "results/logs/materials/fig5.log",
     benchmark:

@@ -1,20 +1,12 @@
 # Meshes stage: Gmsh all-hex O-grid cord-pia meshes for both validation cases, every
 # mesh size, each as .msh + compact .npz, and the quality table results/meshes/quality.csv.
-# Mesh names: <case>_h<element size mm>_t<pia thickness mm>_<symmetry> (cordsim.mesh.spec).
+# Mesh names: <case>_h<element size mm>_t<pia thickness mm>_<symmetry> (cordsim.mesh.spec);
+# scenario stages take f"results/meshes/{name}.npz" for a name in MESHES.catalogue
+# (cordsim.plan.meshes).
 
-import re
+from cordsim.plan.meshes import meshes_plan
 
-from cordsim.mesh.spec import catalogue
-
-MESH_CFG = config["meshes"]
-# mesh name -> its flat, unit-suffixed parameters; scenario stages take
-# f"results/meshes/{name}.npz" for a name in MESHES (cordsim.mesh.spec names them)
-MESHES = catalogue(MESH_CFG)
-
-STAGE_TARGETS.extend([
-    "results/meshes/quality.csv",
-    *expand("results/meshes/{mesh}.{ext}", mesh=sorted(MESHES), ext=["npz", "msh"]),
-])
+MESHES = STAGES.add(meshes_plan(config))
 
 
 rule build_mesh:
@@ -23,10 +15,10 @@ rule build_mesh:
         npz="results/meshes/{mesh}.npz",
         quality="results/meshes/quality/{mesh}.csv",
     params:
-        spec=lambda wildcards: MESHES[wildcards.mesh],
-        quality_bar=MESH_CFG["quality_bar"],
+        spec=lambda wildcards: MESHES.catalogue[wildcards.mesh],
+        quality_bar=config["meshes"]["quality_bar"],
     wildcard_constraints:
-        mesh="|".join(re.escape(name) for name in sorted(MESHES)),
+        mesh=MESHES.name_pattern,
     log:
         "results/logs/meshes/{mesh}.log",
     benchmark:
@@ -40,7 +32,7 @@ rule build_mesh:
 
 rule mesh_quality_table:
     input:
-        expand("results/meshes/quality/{mesh}.csv", mesh=sorted(MESHES)),
+        MESHES.quality_tables,
     output:
         "results/meshes/quality.csv",
     log:

@@ -1,10 +1,14 @@
-# Assembly: the reproduction table from every stage's rows (each stage appends its table to
-# REPRODUCTION_PARTS in common.smk's namespace).
+# Assembly: the reproduction table from every stage's rows (each stage's plan names its part;
+# cordsim.plan.targets.Stages.reproduction_parts).
+
+from cordsim.plan.targets import reproduction_stage
+
+STAGES.add(reproduction_stage())
 
 
 rule reproduction_table:
     input:
-        parts=REPRODUCTION_PARTS,
+        parts=STAGES.reproduction_parts(),
         paper="data/paper/reported.csv",
         tolerances="data/paper/tolerances.csv",
     output:
@@ -18,6 +22,3 @@ rule reproduction_table:
         "../envs/cordsim.yaml"
     script:
         "../scripts/reproduction_table.py"
-
-
-STAGE_TARGETS.append("results/tables/reproduction.csv")

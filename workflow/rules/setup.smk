@@ -6,7 +6,7 @@ rule numba_warmup:
     output:
         touch(NUMBA_WARMUP),
     params:
-        source_hash=JIT_HASH,
+        source_hash=COMMON.jit_hash,
     log:
         "results/logs/setup/numba_warmup.log",
     benchmark:

@@ -1,48 +1,24 @@
 # Studies stage: mesh convergence (Richardson / GCI, Celik et al. 2008), pellet velocity
 # sensitivity (Fig. 11) and pia thickness / material (Fig. 10) on the impact case, the trajectory
 # phases and trial average (Fig. 3), and the studies' reproduction rows. Include after
-# impact.smk: every simulation is a run of rule impact_run, added to IMP_RUNS here
-# (cordsim.studies.impact.plan; a variant identical to a validation run is that run).
+# impact.smk: every simulation is a run of rule impact_run, which finds the runs this stage plans
+# among the stages' (cordsim.plan.studies; a variant identical to a validation run is that run).
 
-from cordsim.data.paper import load_table
-from cordsim.studies.impact import plan as study_plan
+from cordsim.plan.studies import studies_plan
 
-STUDY_CFG = config["studies"]
-STUDY_READING = config["materials"]["cord"]["viscoelastic"]["reading"]
-STUDY = study_plan(STUDY_CFG, IMP_RUNS, STUDY_READING, config["materials"], MESHES,
-                   load_table("velocities"))
-IMP_RUNS.update(STUDY.runs)
-# their cost is this stage's, though rule impact_run benchmarks them under impact/ (figures.smk)
-STUDY_BENCHMARK_STAGES = {f"impact/{run}.tsv": "studies" for run in sorted(STUDY.runs)}
-STUDY_BENCHMARK_STAGES.update({  # relaxations no validation run shares
-    f"impact/relaxed/{group}.tsv": "studies"
-    for group in sorted({relax_group(spec) for spec in STUDY.runs.values()}
-                        - {relax_group(IMP_RUNS[run]) for run in IMP_PLAN})})
-STUDY_FIGURES = {"fig3": "velocity", "fig10": "pia", "fig11": "velocity"}  # figure -> its runs
-# digitised Persson (2009) trials (none ship): Fig. 3 averages them, else the velocity runs as
-# virtual trials; Figs 10-11 draw them and the linear-pia row compares with their mean
-STUDY_CURVES = IMP_CURVES
-
-
-STAGE_TARGETS.extend([
-    "results/tables/richardson.csv",
-    "results/tables/velocity_study.csv",
-    "results/tables/pia_study.csv",
-    *[f"results/figures/{fig}{ext}" for fig in STUDY_FIGURES for ext in (".png", ".pdf")],
-])
-REPRODUCTION_PARTS.append("results/tables/reproduction/studies.csv")
+STUDIES = STAGES.add(studies_plan(config, IMPACT, MESHES.catalogue))
 
 
 rule study_richardson:
     input:
-        runs=expand("results/impact/{run}.nc", run=STUDY.run_names("mesh_convergence")),
+        runs=STUDIES.run_files["mesh_convergence"],
         paper="data/paper/reported.csv",
     output:
         "results/tables/richardson.csv",
     params:
-        members=STUDY.members["mesh_convergence"],
-        safety_factor=STUDY_CFG["mesh_convergence"]["safety_factor"],
-        asymptotic_tolerance=STUDY_CFG["mesh_convergence"]["asymptotic_tolerance"],
+        members=STUDIES.members["mesh_convergence"],
+        safety_factor=config["studies"]["mesh_convergence"]["safety_factor"],
+        asymptotic_tolerance=config["studies"]["mesh_convergence"]["asymptotic_tolerance"],
     log:
         "results/logs/studies/richardson.log",
     benchmark:
@@ -59,12 +35,12 @@ rule study_richardson:
 
 rule study_table:
     input:
-        lambda w: expand("results/impact/{run}.nc", run=STUDY.run_names(w.study)),
+        lambda w: STUDIES.run_files[w.study],
     output:
         "results/tables/{study}_study.csv",
     params:
-        members=lambda w: STUDY.members[w.study],
-        pia=lambda w: {run: STUDY.pia[run] for run in STUDY.run_names(w.study)},
+        members=lambda w: STUDIES.members[w.study],
+        pia=lambda w: STUDIES.pia[w.study],
     wildcard_constraints:
         study="velocity|pia",
     log:
@@ -83,19 +59,18 @@ rule study_table:
 
 rule study_figure:
     input:
-        runs=lambda w: expand("results/impact/{run}.nc",
-                              run=STUDY.run_names(STUDY_FIGURES[w.fig])),
-        curves=STUDY_CURVES,
+        runs=lambda w: STUDIES.run_files[STUDIES.figures[w.fig]],
+        curves=STUDIES.curves,
     output:
         multiext("results/figures/{fig}", ".png", ".pdf"),
     params:
         figure=lambda w: w.fig,
-        members=lambda w: STUDY.members[STUDY_FIGURES[w.fig]],
-        pia=lambda w: {run: STUDY.pia[run] for run in STUDY.run_names(STUDY_FIGURES[w.fig])},
-        reading=STUDY_READING,
-        plot_source=PLOT_HASH["studies"],
+        members=lambda w: STUDIES.members[STUDIES.figures[w.fig]],
+        pia=lambda w: STUDIES.pia[STUDIES.figures[w.fig]],
+        reading=STUDIES.reading,
+        plot_source=COMMON.plot_hash["studies"],
     wildcard_constraints:
-        fig="|".join(STUDY_FIGURES),
+        fig=STUDIES.figure_pattern,
     log:
         "results/logs/studies/{fig}.log",
     benchmark:
@@ -114,9 +89,8 @@ rule study_reproduction:
     input:
         richardson="results/tables/richardson.csv",
         pia="results/tables/pia_study.csv",
-        pia_meshes=expand("results/meshes/quality/{mesh}.csv",
-                          mesh=sorted({IMP_RUNS[run]["mesh"] for run in STUDY.run_names("pia")})),
-        curves=STUDY_CURVES,
+        pia_meshes=STUDIES.pia_mesh_quality,
+        curves=STUDIES.curves,
         paper="data/paper/reported.csv",
     output:
         "results/tables/reproduction/studies.csv",

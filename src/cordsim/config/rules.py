@@ -1,9 +1,9 @@
 """Cross-field rules of the study configuration: what no single key's schema entry can say.
 
-The workflow checks them right after the schema (workflow/rules/common.smk), so a dry run stops
-on them before any job; otherwise each surfaces only in the job that first reads both keys, some
-after hours of simulation. Each broken rule is one line that starts with the key path, e.g.
-``impact.pellets[1].name = 'I': also the name of impact.pellets[0] (each pellet once)``.
+The workflow checks them right after the schema (:func:`cordsim.config.workflow.check_start`), so a
+dry run stops on them before any job; otherwise each surfaces only in the job that first reads
+both keys, some after hours of simulation. Each broken rule is one line that starts with the key
+path, e.g. ``impact.pellets[1].name = 'I': also the name of impact.pellets[0] (each pellet once)``.
 The gap stage's rules apply only when ``gap.enabled`` (a disabled stage reads none of its keys).
 """
 

@@ -1,7 +1,8 @@
 """What a gap-stage simulation job is made from: the code it runs (:data:`SIMULATION_SOURCES`)
 and the parameters a library run is given (:func:`job_params`). The workflow's rules take both
-as their jobs' parameters (workflow/rules/common.smk, gap.smk) and a shipped library's stamp is
-made of the same (:mod:`cordsim.gap.shipped`), so the two cannot disagree on what makes a run.
+as their jobs' parameters (:mod:`cordsim.plan.common`, :mod:`cordsim.plan.gap`) and a shipped
+library's stamp is made of the same (:mod:`cordsim.gap.shipped`), so the two cannot disagree on
+what makes a run.
 """
 
 from __future__ import annotations

@@ -1,1 +1,3 @@
-"""The workflow's side of the stages: which runs there are, the run estimate, the warm-up."""
+"""The workflow's side of the stages: each stage's plan as its rules read it (one module per
+stage, registered in :class:`cordsim.plan.targets.Stages`), the checks before the DAG and the
+source hashes (:mod:`cordsim.plan.common`), the run estimate, the warm-up."""

@@ -1,22 +1,29 @@
 """The impact stage's workflow side (workflow/rules/impact.smk, studies.smk): which runs there
-are (:func:`plan`: pellets x QLV readings, each rule's params), which relaxed pre-stretched state
-each run shares (:func:`relax_group`, :func:`relax_groups`), and a run's row of the runs table
+are (:func:`plan`: pellets x QLV readings, each rule's params), the stage's plan as its rules
+take it (:func:`impact_plan`), which relaxed pre-stretched state each run shares
+(:func:`relax_group`, :func:`relax_groups`), and a run's row of the runs table
 (:func:`summary_row`). Planning only: the simulations read what the plan passes as params, so
-this module is in no simulation's source hash (workflow/rules/common.smk); the case itself is
+this module is in no simulation's source hash (:mod:`cordsim.plan.common`); the case itself is
 :mod:`cordsim.scenarios.impact`."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+from cordsim.data.experimental import find_files
+from cordsim.data.paper import load_table
+from cordsim.plan.targets import Stage, Stages
 from cordsim.scenarios.common import sorted_keys
 from cordsim.scenarios.impact_settings import (pellet_velocities, relax_key, relax_section,
                                                settings_from_config)
+from cordsim.studies.impact import impact_run_resources
 
 
 def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
@@ -39,6 +46,103 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
                                         "pellets": [dict(entry)]}),
                 "materials": sorted_keys({"cord": cord, "pia": dict(materials["pia"])})}
     return runs
+
+
+#: the impact stage's figures (rule impact_figure)
+FIGURES = ("fig7", "fig8", "fig9", "fig12", "fig13")
+
+
+def run_file(name: str) -> str:
+    """An impact run's dataset."""
+    return f"results/impact/{name}.nc"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ImpactPlan(Stage):
+    """``runs``: the validation runs (:func:`plan`), each also in ``impact_runs`` with its mesh;
+    ``run_names``: the validation runs, sorted, ``run_files`` their datasets and
+    ``run_pattern`` the constraint of rule impact_fields's ``run`` (exactly those names);
+    ``default_reading``: the cord's configured QLV reading, ``default_runs`` the validation runs
+    in it and ``default_files`` their datasets; ``decks``: pellet -> its default-reading run,
+    whose LS-DYNA deck is written, and ``deck_pattern`` the ``pellet`` constraint;
+    ``figure_pattern``: the ``fig`` constraint (:data:`FIGURES`); ``mesh_quality``: the quality
+    table of the study mesh; ``curves``: the digitised Persson (2009) trials a user placed in
+    data/experimental/impact/ (none ship).
+
+    Every impact simulation is a job of rule impact_run, looked up by name (:meth:`run`) among
+    the runs of every stage in ``stages``: the validation runs and those of stages included later
+    (studies.smk: another mesh, velocity or pia material), all planned by the time the DAG is
+    built, when the rules look them up; ``meshes``: the mesh catalogue, which sets each run's
+    cluster resources."""
+
+    runs: dict[str, dict[str, Any]]
+    run_names: list[str]
+    run_files: list[str]
+    run_pattern: str
+    default_reading: str
+    default_runs: list[str]
+    default_files: list[str]
+    decks: dict[str, str]
+    deck_pattern: str
+    figure_pattern: str
+    mesh_quality: str
+    curves: list[str]
+    stages: Stages
+    meshes: Mapping[str, Mapping[str, Any]]
+
+    def run(self, name: str) -> Mapping[str, Any]:
+        """The spec of impact simulation ``name`` (an unplanned name raises a KeyError naming
+        it)."""
+        return self.stages.impact_runs()[name]
+
+    def relax_group(self, name: str) -> str:
+        """The relaxed state run ``name`` starts from (:func:`relax_group`)."""
+        return relax_group(self.run(name))
+
+    def relaxation(self, group: str) -> dict[str, Any]:
+        """What relaxation ``group`` needs (:func:`relax_groups`), among every stage's runs."""
+        return relax_groups(self.stages.impact_runs())[group]
+
+    def run_resources(self, name: str) -> dict[str, int]:
+        """Run ``name``'s cluster resources, by its mesh
+        (:func:`cordsim.studies.impact.impact_run_resources`)."""
+        return impact_run_resources(self.meshes[self.run(name)["mesh"]])
+
+    def relax_resources(self, group: str) -> dict[str, int]:
+        """Relaxation ``group``'s cluster resources, by its mesh, as a run's."""
+        return impact_run_resources(self.meshes[self.relaxation(group)["mesh"]])
+
+    def deck_run(self, pellet: str) -> Mapping[str, Any]:
+        """The spec of the validation run whose LS-DYNA deck is ``pellet``'s."""
+        return self.impact_runs[self.decks[pellet]]
+
+
+def impact_plan(config: Mapping[str, Any], stages: Stages,
+                meshes: Mapping[str, Mapping[str, Any]]) -> ImpactPlan:
+    """The impact stage of ``config``: its ``impact`` section and materials, the pellets' speeds
+    from the paper's velocity table (data/paper/velocities.csv); its runs are looked up among
+    those of ``stages`` (the registry it is added to) and costed by ``meshes``. Its targets
+    are the runs and QLV reading tables, the figures, each pellet's deck and each validation
+    run's field frames (results/fields/<run>.xdmf)."""
+    section = config["impact"]
+    runs = plan(section, config["materials"], load_table("velocities"))
+    reading = config["materials"]["cord"]["viscoelastic"]["reading"]
+    names = sorted(runs)
+    default = sorted(r for r, p in runs.items() if p["reading"] == reading)
+    decks = {runs[run]["pellet"]: run for run in default}
+    return ImpactPlan(
+        runs=runs, run_names=names, run_files=[run_file(run) for run in names],
+        run_pattern="|".join(names), default_reading=reading, default_runs=default,
+        default_files=[run_file(run) for run in default], decks=decks,
+        deck_pattern="|".join(sorted(decks)), figure_pattern="|".join(FIGURES),
+        mesh_quality=f"results/meshes/quality/{section['mesh']}.csv",
+        curves=[os.path.relpath(p) for p in find_files("impact")], stages=stages, meshes=meshes,
+        impact_runs={run: {**spec, "mesh": section["mesh"]} for run, spec in runs.items()},
+        targets=("results/tables/impact_runs.csv", "results/tables/qlv_reading.csv",
+                 *(f"results/figures/{fig}{ext}" for fig in FIGURES for ext in (".png", ".pdf")),
+                 *(f"results/lsdyna/impact_{pellet}.k" for pellet in sorted(decks)),
+                 *(f"results/fields/{run}.xdmf" for run in names)),
+        reproduction=("results/tables/reproduction/impact.csv",))
 
 
 def relax_group(spec: Mapping[str, Any]) -> str:

@@ -1,13 +1,17 @@
 """The indentation stage's workflow side (workflow/rules/indentation.smk): which runs there are
 (:func:`plan`: rates x QLV readings on the study mesh, the mesh study, the mass-scaling check;
-each run's mesh, setup and materials, the rules' params) and the tables over the finished runs:
-the runs table (:func:`run_summary`), the mesh study (:func:`convergence_table`) and the
-mass-scaling check (:func:`mass_scaling_check`). Planning only: the simulations read what the
-plan passes as params, so this module is in no simulation's source hash
-(workflow/rules/common.smk); the case itself is :mod:`cordsim.scenarios.indentation`."""
+each run's mesh, setup and materials, the rules' params), the stage's plan as its rules take it
+(:func:`indentation_plan`, with the digitised Fradet et al. (2016) curves a user placed in
+data/experimental/indentation/) and the tables over the finished runs: the runs table
+(:func:`run_summary`), the mesh study (:func:`convergence_table`) and the mass-scaling check
+(:func:`mass_scaling_check`). Planning only: the simulations read what the plan passes as params,
+so this module is in no simulation's source hash (:mod:`cordsim.plan.common`); the case itself is
+:mod:`cordsim.scenarios.indentation`."""
 
 from __future__ import annotations
 
+import os
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -16,6 +20,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from cordsim.data.experimental import find_files
+from cordsim.plan.targets import Stage
 from cordsim.scenarios.indentation_metrics import excess_variation, force_at, inertia_summary
 from cordsim.scenarios.indentation_settings import IndentationSetup, check
 
@@ -73,6 +79,60 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]])
     reference = add(section["mesh"], default, rate, less,
                     mass_check["checkpoint_compression"] + CHECK_MARGIN)
     return Plan(runs, main, mesh_study, (scaled, reference))
+
+
+def run_file(name: str) -> str:
+    """An indentation run's dataset."""
+    return f"results/indentation/{name}.nc"
+
+
+@dataclass(frozen=True, kw_only=True)
+class IndentationPlan(Stage):
+    """``runs``: run name -> what rule indentation_run passes (``mesh``, ``setup``,
+    ``materials``; :class:`Plan`); ``run_names``: every run, sorted, and ``run_files`` their
+    datasets; ``run_pattern``: the ``run`` wildcard's constraint, exactly those names;
+    ``convergence_files``: the mesh study's runs; ``mass_scaling_files``: (the scaled run, the
+    run with less scaling);
+    ``main_keys``: the (rate, reading) keys of the main runs, sorted, and ``main_files`` their
+    datasets; ``default_reading``: the cord's configured QLV reading, ``default_rates`` the rates
+    of its main runs and ``default_files`` their datasets; ``curves``: the user's curves."""
+
+    runs: dict[str, dict[str, Any]]
+    run_names: list[str]
+    run_files: list[str]
+    run_pattern: str
+    convergence_files: list[str]
+    mass_scaling_files: tuple[str, str]
+    main_keys: list[tuple[float, str]]
+    main_files: list[str]
+    default_reading: str
+    default_rates: list[float]
+    default_files: list[str]
+    curves: list[str]
+
+
+def indentation_plan(config: Mapping[str, Any]) -> IndentationPlan:
+    """The indentation stage of ``config`` (its ``indentation`` section and materials)."""
+    catalogue = plan(config["indentation"], config["materials"])
+    reading = config["materials"]["cord"]["viscoelastic"]["reading"]
+    names = sorted(catalogue.runs)
+    main_keys = sorted(catalogue.main)
+    rates = sorted(rate for rate, r in catalogue.main if r == reading)
+    scaled, reference = catalogue.mass_check
+    return IndentationPlan(
+        runs=catalogue.runs, run_names=names, run_files=[run_file(name) for name in names],
+        run_pattern="|".join(re.escape(name) for name in names),
+        convergence_files=[run_file(name) for name in catalogue.mesh_study.values()],
+        mass_scaling_files=(run_file(scaled), run_file(reference)),
+        main_keys=main_keys, main_files=[run_file(catalogue.main[key]) for key in main_keys],
+        default_reading=reading, default_rates=rates,
+        default_files=[run_file(catalogue.main[(rate, reading)]) for rate in rates],
+        curves=[os.path.relpath(p) for p in find_files("indentation")],
+        targets=("results/tables/indentation_convergence.csv",
+                 "results/tables/indentation_runs.csv",
+                 "results/tables/indentation_mass_scaling.csv",
+                 "results/figures/fig6.png", "results/figures/fig6.pdf"),
+        reproduction=("results/tables/reproduction/indentation.csv",))
 
 
 def run_summary(name: str, ds: xr.Dataset) -> dict[str, Any]:
