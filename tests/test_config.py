@@ -7,10 +7,11 @@ from pathlib import Path
 import pytest
 import yaml
 
+from cordsim.config.schema import config_schema
 from cordsim.config.validate import ConfigError, validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
-SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA = config_schema()
 
 
 @pytest.fixture(scope="module")
@@ -140,12 +141,11 @@ def test_schema_ranges_mirror_the_material_declarations(law, schema_def):
     """The schema and cordsim.materials.params declare the same keys and ranges (no drift)."""
     from cordsim.materials import PARAMETERS
 
-    schema = yaml.safe_load(SCHEMA.read_text())
-    props = schema["$defs"][schema_def]["properties"]
+    props = SCHEMA["$defs"][schema_def]["properties"]
     for p in PARAMETERS[law]:
         resolved = props[p.key]
         if "$ref" in resolved:
-            resolved = schema["$defs"][resolved["$ref"].rsplit("/", 1)[1]]
+            resolved = SCHEMA["$defs"][resolved["$ref"].rsplit("/", 1)[1]]
         assert schema_bounds(resolved) == (p.lower, p.upper, p.lower_inclusive,
                                            p.upper_inclusive), p.key
 
@@ -153,11 +153,10 @@ def test_schema_ranges_mirror_the_material_declarations(law, schema_def):
 def test_schema_choices_mirror_the_material_declarations():
     from cordsim.materials import CHOICES
 
-    schema = yaml.safe_load(SCHEMA.read_text())
-    assert tuple(schema["$defs"]["ogden"]["properties"]["bulk_form"]["enum"]) == \
+    assert tuple(SCHEMA["$defs"]["ogden"]["properties"]["bulk_form"]["enum"]) == \
         CHOICES["ogden"][0].options
     for choice in CHOICES["viscoelastic"]:
-        assert tuple(schema["$defs"]["viscoelastic"]["properties"][choice.key]["enum"]) == \
+        assert tuple(SCHEMA["$defs"]["viscoelastic"]["properties"][choice.key]["enum"]) == \
             choice.options
 
 

@@ -253,10 +253,11 @@ def _config():
     import yaml
     from pathlib import Path
 
+    from cordsim.config.schema import config_schema
+
     root = Path(__file__).resolve().parents[1]
     cfg = yaml.safe_load((root / "config" / "config.yaml").read_text())
-    schema = yaml.safe_load((root / "workflow" / "schemas" / "config.schema.yaml").read_text())
-    return cfg, schema
+    return cfg, config_schema()
 
 
 def test_config_matches_the_recorded_assumptions():

@@ -16,6 +16,8 @@ from numba.core.registry import CPUDispatcher
 from scipy.optimize import brentq
 
 import neo_hookean_law
+from cordsim.config.schema import config_schema
+from cordsim.config.validate import ConfigError, validate_config
 from cordsim.materials import CHOICES, LAWS, PARAMETERS, build, register_law
 from cordsim.materials.params import VARIANTS
 from cordsim.materials.uniaxial import uniaxial_response
@@ -23,7 +25,7 @@ from cordsim.solver.boxmesh import box_mesh
 from cordsim.solver.engine import Engine
 from cordsim.solver.model import NodalBC, PartSpec, symmetry
 
-SCHEMA = Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+CONFIG = Path(__file__).parents[1] / "config" / "config.yaml"
 MU, NU = 1.0e3, 0.45
 NEO = {"model": "compressible_neo_hookean", "mu_Pa": MU, "nu": NU, "density_kg_m3": 1000.0}
 PRONY = {"reading": "overstress", "prony": [{"G": 0.3, "beta_per_s": 20.0}]}
@@ -67,15 +69,36 @@ def test_the_registry_and_declarations_come_from_the_records():
         assert PARAMETERS[name] is law.parameters and CHOICES[name] is law.choices
 
 
-def test_schema_law_choices_equal_the_registry():
-    """The config schema's law names and each law's keys are those of the registry (a new
-    config-facing law needs its entry in workflow/schemas/config.schema.yaml)."""
-    schema = yaml.safe_load(SCHEMA.read_text())["$defs"]
+def _schema_has_the_registry():
+    schema = config_schema()["$defs"]
     assert schema["material"]["properties"]["model"]["enum"] == list(LAWS)
     for name, law in LAWS.items():
         keys = {"model", *(p.key for p in law.parameters), *(c.key for c in law.choices)}
         assert set(schema[name]["required"]) == keys
         assert set(schema[name]["properties"]) == keys | {"viscoelastic", *VARIANTS}
+
+
+def test_schema_law_choices_equal_the_registry():
+    """The config schema's law names and each law's keys are those of the registry."""
+    _schema_has_the_registry()
+
+
+def test_a_registered_law_is_a_configuration_model(neo_hookean):
+    """Registering is all a law needs to be configured: the schema's model choice and the
+    law's keys follow, with the messages every law's keys get."""
+    _schema_has_the_registry()
+    config = yaml.safe_load(CONFIG.read_text())
+    config["materials"]["pia_linear"] = NEO
+    validate_config(config, config_schema())
+    config["materials"]["pia_linear"] = {**NEO, "nu": 0.5}
+    with pytest.raises(ConfigError, match=r"materials.pia_linear.nu = 0.5: must be > -1 and "
+                                          r"< 0.5"):
+        validate_config(config, config_schema())
+    # the third law of the schema's chain of models (ogden, linear_elastic, then this one)
+    config["materials"]["pia_linear"] = {**NEO, "mu_Pa": float("nan")}
+    with pytest.raises(ConfigError, match=r"materials.pia_linear.mu_Pa = nan: must be a finite "
+                                          r"number > 0$"):
+        validate_config(config, config_schema())
 
 
 def test_registering_adds_the_law_everywhere(neo_hookean):

@@ -247,13 +247,14 @@ def _add_check_config(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_check_config(args: argparse.Namespace) -> int:
-    from cordsim.config.validate import ConfigError, locate, validate_config
     from cordsim.config.rules import check_consistency
+    from cordsim.config.schema import config_schema
+    from cordsim.config.validate import ConfigError, locate, validate_config
     from cordsim.gap import pipeline
     files = [pipeline.REPO / "config" / "config.yaml", *args.files]
     cfg = pipeline.load_config(files)
     try:
-        validate_config(cfg, pipeline.REPO / "workflow" / "schemas" / "config.schema.yaml")
+        validate_config(cfg, config_schema())
         check_consistency(cfg)
     except ConfigError as err:
         raise locate(err, files) from None
@@ -397,8 +398,9 @@ COMMANDS: dict[str, Command] = {
         "check configuration files as the workflow would, before any job",
         "Merge the overlay files over config/config.yaml and check the result as the workflow\n"
         "does before its first job: the YAML syntax (file, line and column: Snakemake's own\n"
-        "message names neither), every key against workflow/schemas/config.schema.yaml, and\n"
-        "the cross-field rules (cordsim.config.rules). One line per problem; exit status 2.",
+        "message names neither), every key against workflow/schemas/config.schema.yaml and\n"
+        "the registered material laws' keys, and the cross-field rules\n"
+        "(cordsim.config.rules). One line per problem; exit status 2.",
         "cordsim check-config config/paper.yaml",
         _add_check_config, _cmd_check_config),
     "virtual-experiment": Command(

@@ -2,7 +2,10 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   cordsim study configuration. Every key carries its unit in its name; every object is closed
   (additionalProperties: false) so a typo'd key is an error, not a silently ignored value.
-  Material parameter ranges mirror cordsim.materials.params (a test checks they agree).
+  The material laws' entries ($defs.material, the model choice, and one $defs entry per law)
+  are made from the law records by cordsim.config.schema.config_schema, which completes this
+  file; the ranges of the QLV wrapper and the effects below mirror cordsim.materials.params (a
+  test checks they agree).
 type: object
 additionalProperties: false
 required: [materials, meshes, single_element, fitting, indentation, impact, figures, gap, studies]
@@ -17,7 +20,6 @@ $defs:
       compression_reference: {enum: [nominal, relaxed]}
       rate_measure: {enum: [loading_mean, sampled_max]}
       subcycle: {type: integer, minimum: 1, maximum: 64}
-  positive: {type: number, exclusiveMinimum: 0}
   prony_term:
     type: object
     additionalProperties: false
@@ -57,34 +59,6 @@ $defs:
       nu_drained: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "drained Poisson's ratio (<= the law's nu; checked in code)"}
       permeability_m4_per_N_s: {type: number, exclusiveMinimum: 0, description: "hydraulic permeability, m^4/(N s)"}
       drainage_length_mm: {type: number, exclusiveMinimum: 0, description: "drainage length, mm"}
-  ogden:
-    type: object
-    additionalProperties: false
-    required: [model, mu_Pa, alpha, nu, density_kg_m3, bulk_form]
-    properties:
-      model: {const: ogden}
-      mu_Pa: {type: number, exclusiveMinimum: 0}
-      alpha: {type: number, exclusiveMinimum: 0, maximum: 50}
-      nu: {type: number, minimum: 0, exclusiveMaximum: 0.5}
-      density_kg_m3: {$ref: "#/$defs/positive"}
-      bulk_form: {enum: [paper, lsdyna]}
-      viscoelastic: {$ref: "#/$defs/viscoelastic"}
-      damage: {$ref: "#/$defs/damage"}
-      failure: {$ref: "#/$defs/failure"}
-      drainage: {$ref: "#/$defs/drainage"}
-  linear_elastic:
-    type: object
-    additionalProperties: false
-    required: [model, E_Pa, nu, density_kg_m3]
-    properties:
-      model: {const: linear_elastic}
-      E_Pa: {type: number, exclusiveMinimum: 0}
-      nu: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5}
-      density_kg_m3: {$ref: "#/$defs/positive"}
-      viscoelastic: {$ref: "#/$defs/viscoelastic"}
-      damage: {$ref: "#/$defs/damage"}
-      failure: {$ref: "#/$defs/failure"}
-      drainage: {$ref: "#/$defs/drainage"}
   gap_range:
     type: array
     minItems: 2
@@ -106,14 +80,6 @@ $defs:
       semi_axis_x_mm: {type: number, exclusiveMinimum: 0, maximum: 50}
       semi_axis_y_mm: {type: number, exclusiveMinimum: 0, maximum: 50}
       length_mm: {type: number, exclusiveMinimum: 0, maximum: 1000}
-  material:
-    type: object
-    required: [model]
-    properties:
-      model: {enum: [ogden, linear_elastic]}
-    if: {properties: {model: {const: ogden}}}
-    then: {$ref: "#/$defs/ogden"}
-    else: {$ref: "#/$defs/linear_elastic"}
 
 properties:
   materials:

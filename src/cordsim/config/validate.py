@@ -1,11 +1,11 @@
 """Configuration validation with one clear message per offending key.
 
-The workflow validates ``config/*.yaml`` against ``workflow/schemas/config.schema.yaml`` before any
-job starts. jsonschema's own messages name neither the full key path nor the allowed range in a
-form a user can act on, so this module reformats them: ``materials.cord.mu_Pa = -3.0: must be > 0``.
-YAML's ``.nan`` and ``.inf`` are numbers to JSON Schema, and NaN fails no comparison, so every
-value of the configuration is also checked to be finite here, once, rather than in each schema
-entry.
+The workflow validates ``config/*.yaml`` against the configuration schema
+(:func:`cordsim.config.schema.config_schema`) before any job starts. jsonschema's own messages
+name neither the full key path nor the allowed range in a form a user can act on, so this module
+reformats them: ``materials.cord.mu_Pa = -3.0: must be > 0``. YAML's ``.nan`` and ``.inf`` are
+numbers to JSON Schema, and NaN fails no comparison, so every value of the configuration is also
+checked to be finite here, once, rather than in each schema entry.
 """
 
 from __future__ import annotations
@@ -100,15 +100,16 @@ def non_finite_values(node: Any, path: tuple = ()) -> Iterator[tuple[tuple, floa
 
 def subschema(schema: Mapping[str, Any], config: Any, path: tuple) -> Mapping[str, Any]:
     """The schema entry of the value at ``path`` in ``config`` (``{}`` where none declares it):
-    through ``$ref``, the ``if/then/else`` branch the value at each level takes, and at the leaf
-    the numeric branch of a ``oneOf``."""
+    through ``$ref``, the ``if/then/else`` branch the value at each level takes (down a chain of
+    them: a branch may be another ``if``), and at the leaf the numeric branch of a ``oneOf``."""
     node, value = _deref(schema, schema), config
     for part in path:
-        if "if" in node:
+        while "if" in node:
             holds = jsonschema.Draft202012Validator(node["if"]).is_valid(value)
             branch = _deref(schema, node.get("then" if holds else "else"))
-            node = {**node, "properties": {**node.get("properties", {}),
-                                           **branch.get("properties", {})}}
+            rest = {k: v for k, v in node.items() if k not in ("if", "then", "else")}
+            node = {**rest, **branch, "properties": {**rest.get("properties", {}),
+                                                     **branch.get("properties", {})}}
         child = (node.get("items") if isinstance(part, int)
                  else node.get("properties", {}).get(part, node.get("additionalProperties")))
         node, value = _deref(schema, child), value[part]

@@ -12,7 +12,8 @@ with a ``density``), ``small_strain_moduli`` (parameters -> (K, mu0)), its ``poi
 and a module-level ``LAW = Law(...)``. One line, ``register_law(<module>.LAW)``
 (:func:`cordsim.materials.params.register_law`, in ``cordsim/materials/__init__.py`` for the package's
 laws), puts it in the registry (:data:`cordsim.materials.params.LAWS`), the declarations the
-config schema is checked against (``PARAMETERS``, ``CHOICES``) and the validation; ``build``
+config schema is made from (``PARAMETERS``, ``CHOICES``; :mod:`cordsim.config.schema`) and the
+validation; ``build``
 takes everything else from the record. The same kernel serves the bare law, its QLV wrapping and
 its effect variants: :func:`contract`, :func:`elastic` and :func:`shear_factor` pick their
 implementation from the type of ``p`` at compile time, so each wrapping compiles to the code it

@@ -3,8 +3,9 @@ validates a spec.
 
 Each law's configuration keys are declared once, as data, in its record
 (:class:`cordsim.materials.law.Law`); :func:`register_law` enters the record in :data:`LAWS` and
-its keys in :data:`PARAMETERS` and :data:`CHOICES`, beside those of the QLV wrapper and effects,
-so the workflow's config schema can be checked against them by a test and cannot drift. A
+its keys in :data:`PARAMETERS` and :data:`CHOICES`, beside those of the QLV wrapper and effects;
+the workflow's config schema takes each law's keys from them (:mod:`cordsim.config.schema`), so
+it cannot drift. A
 configuration mapping (keys carry units: ``mu_Pa``, ``beta_per_s``) is validated and converted to
 SI exactly once, into the law's frozen dataclass. Every error names the key path, the value and
 the allowed range, e.g. ``materials.cord.mu_Pa = -3: must be > 0``.
