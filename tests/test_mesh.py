@@ -339,6 +339,15 @@ def test_keyword_rejects_missing_or_unknown_materials(built, tmp_path):
         write_keyword(built["no_pia"], {"cord": {"mu_kPa": 1.0}}, tmp_path / "x.k")
 
 
+def test_keyword_takes_an_ogden_material_as_the_law_validates_it(built, tmp_path):
+    """The deck's K and mu0 are the Ogden record's, of the validated material: a value the
+    solver would refuse is refused here, with the validation's message."""
+    cord = yaml.safe_load((ROOT / "config/config.yaml").read_text())["materials"]["cord"]
+    with pytest.raises(ValueError, match=r"^write_keyword: material cord.nu = 0.5: must be in "
+                                         r"\[0, 0.5\)$"):
+        write_keyword(built["no_pia"], {"cord": {**cord, "nu": 0.5}}, tmp_path / "x.k")
+
+
 def test_catalogue_names_every_study_mesh_once():
     section = yaml.safe_load((ROOT / "config/config.yaml").read_text())["meshes"]
     table = catalogue(section)

@@ -45,7 +45,8 @@ class Law:
     string keys (``density_kg_m3`` among them); ``spec`` the frozen dataclass the validated
     values are passed to, one field per key named as the key less its unit (``mu_Pa`` -> ``mu``);
     ``make_params`` turns a spec into the kernel parameters; ``small_strain_moduli`` gives (K,
-    mu0) of those parameters for the start-up wave speed and the drainage effect; ``kernel`` is
+    mu0) of those parameters for the start-up wave speed, the drainage effect and the LS-DYNA
+    exporter (:mod:`cordsim.mesh.lsdyna`); ``kernel`` is
     the law's contract kernel (module docstring)."""
 
     name: str

@@ -11,23 +11,26 @@ come from :func:`keyword_lines`; :func:`cordsim.scenarios.deck.write_deck` adds 
 Material mappings are the config's ``materials:`` entries (``mu_Pa, alpha, nu, density_kg_m3,
 viscoelastic: {reading, prony: [{G, beta_per_s}]}`` or ``E_Pa, nu, density_kg_m3``). MAT_077_O
 takes the Prony moduli G_i in stress units and adds the viscous stress to the hyperelastic one, so
-the normalised coefficients g_i become G_i = g_i mu0 (mu0 = mu alpha / 2). The ``overstress``
-reading is then the deck as is; the ``normalized`` reading lowers the Ogden mu to (1 - sum g_i) mu
-and adjusts PR so the bulk modulus K = 2 mu0 (1 + nu) / (3 (1 - 2 nu)) is unchanged. LS-DYNA's
-viscous term acts on the Green strain rate and its bulk energy is K (J - 1 - ln J): the deck is the
-same model to first order in strain, not bit for bit the paper's Eq. 1-5.
+the normalised coefficients g_i become G_i = g_i mu0. The ``overstress`` reading is then the deck
+as is; the ``normalized`` reading lowers the Ogden mu to (1 - sum g_i) mu and adjusts PR so the
+bulk modulus K is unchanged. K and mu0 are the Ogden record's (``small_strain_moduli`` of the
+validated material, :mod:`cordsim.materials.law`: mu0 = mu alpha / 2, K = 2 mu0 (1 + nu) /
+(3 (1 - 2 nu))), those the solver's start-up wave speed is made of. LS-DYNA's viscous term acts
+on the Green strain rate and its bulk energy is K (J - 1 - ln J): the deck is the same model to
+first order in strain, not bit for bit the paper's Eq. 1-5.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from cordsim.io import atomic_path
-from cordsim.materials.moduli import bulk_from_shear
+from cordsim.materials.params import LAWS, validate
 from cordsim.mesh.model import Mesh
 from cordsim.units import si_mapping
 
@@ -98,17 +101,18 @@ def material_cards(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
 def _ogden(mid: int, name: str, spec: Mapping[str, Any]) -> list[str]:
     si = si_mapping({k: spec[k] for k in _OGDEN_KEYS})
     mu, alpha, nu = si["mu"], si["alpha"], si["nu"]
-    mu0 = 0.5 * mu * alpha
+    law = LAWS["ogden"]
+    try:
+        law_spec, _ = validate({**spec, "model": law.name}, name)
+    except ValueError as err:
+        raise ValueError(f"write_keyword: material {err}") from None
+    bulk, mu0 = law.small_strain_moduli(law.make_params(law_spec))
     ve = spec.get("viscoelastic") or {}
     prony = [si_mapping(term) for term in ve.get("prony", [])]
     reading = ve.get("reading", "overstress")
-    if reading not in ("overstress", "normalized"):
-        raise ValueError(f"write_keyword: material {name!r}: viscoelastic.reading = {reading!r}; "
-                         "allowed: overstress, normalized")
     if reading == "normalized" and prony:
-        bulk = bulk_from_shear(mu0, nu)
         mu_inf = (1.0 - sum(p["G"] for p in prony)) * mu
-        mu0_inf = 0.5 * mu_inf * alpha
+        _, mu0_inf = law.small_strain_moduli(law.make_params(replace(law_spec, mu=mu_inf)))
         mu, nu = mu_inf, (3 * bulk - 2 * mu0_inf) / (6 * bulk + 2 * mu0_inf)
     lines = ["*MAT_OGDEN_RUBBER", f"$ {name}: one-term Ogden, viscoelastic reading {reading!r}",
              "$ MID,RO,PR,N,NV,G,SIGF,REF",
