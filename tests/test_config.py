@@ -9,6 +9,7 @@ import yaml
 
 from cordsim.config.schema import config_schema
 from cordsim.config.validate import ConfigError, validate_config
+from cordsim.gap.pipeline import merge as merged
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = config_schema()
@@ -17,17 +18,6 @@ SCHEMA = config_schema()
 @pytest.fixture(scope="module")
 def config():
     return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-
-
-def merged(base, overlay):
-    """Snakemake's --configfile merge: nested mappings update recursively."""
-    out = copy.deepcopy(base)
-    for key, value in (overlay or {}).items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merged(out[key], value)
-        else:
-            out[key] = value
-    return out
 
 
 def test_paper_config_is_valid(config):

@@ -9,17 +9,9 @@ import yaml
 
 from cordsim.config.validate import ConfigError
 from cordsim.config.rules import check_consistency
+from cordsim.gap.pipeline import merge as merged
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def merged(base, overlay):
-    """Snakemake's --configfile merge: nested mappings update recursively."""
-    out = copy.deepcopy(base)
-    for key, value in overlay.items():
-        out[key] = (merged(out[key], value) if isinstance(value, dict)
-                    and isinstance(out.get(key), dict) else value)
-    return out
 
 
 @pytest.fixture(scope="module")

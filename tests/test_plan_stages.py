@@ -23,18 +23,10 @@ from cordsim.plan.meshes import meshes_plan
 from cordsim.plan.studies import studies_plan
 from cordsim.plan.targets import REPRODUCTION_TABLE, Stage, Stages, reproduction_stage
 from cordsim.studies.impact import impact_run_resources
+from cordsim.gap.pipeline import merge as merged
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
-
-
-def merged(base, overlay):
-    """Snakemake's --configfile merge: nested mappings update recursively."""
-    out = copy.deepcopy(base)
-    for key, value in overlay.items():
-        out[key] = (merged(out[key], value) if isinstance(value, dict)
-                    and isinstance(out.get(key), dict) else value)
-    return out
 
 
 def load(name):
