@@ -138,8 +138,9 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
                                # (cordsim.solver.strain_rate; assumptions.csv)
   max_dt_us: 2.0               # step bound: the pia-free model (cord alone ~35 us) would let the
                                # pellet move a node 10-20% of an element per step (pia: ~1 us)
-  subcycle: 1                  # 1: off. N > 1: cord elements away from the pia step N x the pia's
-                               # step (an option; its effect is measured in docs/performance.md)
+  subcycle: 4                  # cord elements away from the pia step 4 x the pia's step (1: off).
+                               # Every reported output within 0.1% of the unsubcycled runs, 48%
+                               # fewer element updates (docs/performance.md, "Subcycling")
   end_at: end_time             # end_time | max_deformation (stop one field interval after the
                                # pellet turns back: all a mesh-convergence run needs) |
                                # separation (stop just after the pellet leaves the cord)
@@ -155,7 +156,8 @@ studies:                       # the impact studies, every pellet of impact.pell
     impact:                    # impact keys these runs override (the same on all three meshes):
       end_at: max_deformation  # the extrapolated quantities peak by then (~2.5 ms of the 25)
       subcycle: 3              # measured at 0.8 mm: maximum deformation within 0.005%, compression
-                               # within 0.13% of the unsubcycled runs (docs/performance.md)
+                               # within 0.13% of the unsubcycled runs; 3 is what the 0.2 mm runs
+                               # were measured with (docs/performance.md)
   velocity:                    # Fig. 11: each pellet at the paper's velocity table values
     levels: [min, average, max]   # columns of data/paper/velocities.csv
     impact:                    # every output of these runs (Figs 3, 11: the trajectory to
