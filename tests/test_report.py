@@ -7,6 +7,7 @@ figures, missing inputs named, and bad input named."""
 from __future__ import annotations
 
 import base64
+import os
 from html import escape
 import re
 from pathlib import Path
@@ -21,8 +22,8 @@ import pytest  # noqa: E402
 from cordsim.io import save_figure, write_csv  # noqa: E402
 from cordsim.data.paper import load_table  # noqa: E402
 from cordsim.reporting.plots.captions import FIGURES  # noqa: E402
-from cordsim.reporting.report import (VIRTUAL_BADGE, Banner, git_commit,  # noqa: E402
-                                      read_benchmark, render, stage_costs)
+from cordsim.reporting.costs import read_benchmark, run_record, stage_costs  # noqa: E402
+from cordsim.reporting.report import VIRTUAL_BADGE, Banner, git_commit, render  # noqa: E402
 from cordsim.validation.reproduction import (COLUMNS, JUDGED_COLUMNS, complete,  # noqa: E402
                                             row, table)
 
@@ -123,6 +124,33 @@ def test_stage_costs_count_a_job_for_the_stage_that_ran_it(tree):
     cost = section(page(tree, stage_of={"impact/I_mesh_h0.4.tsv": "studies"}),
                    "Cost of each stage")
     assert "<td>studies</td><td>2</td><td>31</td>" in cost
+
+
+def test_run_record_spans_first_start_to_last_end(tree):
+    # each job ends at its file's modification time and started its wall time earlier
+    root = tree / "results/benchmarks"
+    t0 = 1_800_000_000.0
+    os.utime(root / "meshes/a.tsv", (t0 + 100.0, t0 + 100.0))        # 98.5 .. 100
+    os.utime(root / "meshes/deep/b.tsv", (t0 + 50.0, t0 + 50.0))     # 47.75 .. 50
+    os.utime(root / "materials/c.tsv", (t0 + 200.0, t0 + 200.0))     # 190 .. 200
+    bench(root / "report/report.tsv", [(3.0, 1.0, 3.0)])             # an earlier report's
+    rec = run_record("results/benchmarks", commit="abc1234", machine="host", cores=2,
+                     config_files=["config/config.yaml"], exclude=["report/report.tsv"])
+    assert rec["started"] == "2027-01-15T08:00:47+00:00"               # t0 + 47.75, to the s
+    assert rec["finished"] == "2027-01-15T08:03:20+00:00"              # t0 + 200
+    assert rec["elapsed_s"] == pytest.approx(200.0 - 47.75, abs=1e-6)
+    assert rec["jobs"] == 3 and "report" not in rec["stages"]
+    assert rec["stages"]["meshes"] == {"jobs": 2, "wall_s": 3.75, "cpu_s": 3.5}
+    assert rec["stages"]["materials"] == {"jobs": 1, "wall_s": 10.0, "cpu_s": None}
+    # busy: the measured CPU (3.5 s; c's is unmeasured) over elapsed x cores
+    assert rec["load"]["busy"] == pytest.approx(3.5 / (152.25 * 2), abs=5e-4)
+    assert len(rec["load"]["loadavg"]) == 3
+    assert rec["commit"] == "abc1234" and rec["cores"] == 2
+
+
+def test_run_record_refuses_a_tree_without_benchmarks(tmp_path):
+    with pytest.raises(ValueError, match="no benchmark TSVs"):
+        run_record(tmp_path, commit=None, machine="host", cores=2, config_files=[])
 
 
 def test_report_embeds_figures_and_renders_every_table(tree):

@@ -35,6 +35,9 @@ from cordsim.io import write_json
 from cordsim.materials import Material
 from cordsim.materials.null import NULL
 
+#: the element and law arithmetic's floating-point type (the solver's only one; each row says it,
+#: so rows of a later single-precision option stay comparable)
+PRECISION = "float64"
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0,
         "viscoelastic": {"reading": "overstress", "prony": [{"G": 0.033, "beta_per_s": 2.0},
                                    {"G": 0.296, "beta_per_s": 13.0},
@@ -151,7 +154,7 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
     whole, whole_cpu = _best_of(repeats, cycles, eng.cycle)
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
-            "history_precision": history_precision,
+            "precision": PRECISION, "history_precision": history_precision,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
             "kinematics_cpu_ns_per_element_cycle": kinematics_cpu / ne * 1e9,

@@ -57,7 +57,8 @@ rule report:
         results=lambda w: STAGES.report_inputs(FIGURES.report),
         assumptions="data/paper/assumptions.csv",
     output:
-        FIGURES.report,
+        report=FIGURES.report,
+        run_record="results/bench/paper_run.json",
     params:
         title=config["figures"]["report"]["title"],
         config_files=COMMON.config_files,
@@ -67,6 +68,7 @@ rule report:
         tables=FIGURES.tables,
         virtual_figures=FIGURES.virtual_figures,
         benchmark_root="results/benchmarks",
+        own_benchmark="report/report.tsv",  # an earlier report's, left out of the run record
         # rules whose cost the stage sums miss (a function: rules included later count too)
         unbenchmarked=lambda w: unbenchmarked(workflow.rules),
         benchmark_stages=FIGURES.stage_benchmarks,

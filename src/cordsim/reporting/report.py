@@ -31,11 +31,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from cordsim.reporting.costs import stage_costs
 from cordsim.reporting.plots.captions import FIGURES
 
 VIRTUAL_BADGE = '<span class="virtual">VIRTUAL DATA: generated, not measured</span>'
-#: the benchmark TSV columns the cost table needs (Snakemake writes more)
-BENCHMARK_COLUMNS = ("s", "max_rss", "cpu_time")
 
 STYLE = """
 body { font-family: sans-serif; max-width: 72rem; margin: 2rem auto; color: #222; }
@@ -53,46 +52,6 @@ td.within-false { background: #f8d7da; }
 figure { margin: 1rem 0 2rem; }
 figure img { max-width: 100%; border: 1px solid #ddd; }
 """
-
-
-def read_benchmark(path: str | Path) -> dict[str, float]:
-    """One job's cost from its Snakemake benchmark TSV: wall time ``s`` and ``cpu_time`` (mean
-    over the repeats, one row each) and peak ``max_rss`` (MB). Snakemake writes ``-`` where it
-    could not measure; that becomes NaN."""
-    df = pd.read_csv(path, sep="\t", na_values=["-", "NA"])
-    missing = [c for c in BENCHMARK_COLUMNS if c not in df.columns]
-    if missing or df.empty:
-        raise ValueError(f"{path}: benchmark columns {missing or 'rows'} missing; expected a "
-                         f"Snakemake benchmark TSV with columns {list(BENCHMARK_COLUMNS)}")
-    return {"wall_s": float(df["s"].mean()), "cpu_s": float(df["cpu_time"].mean()),
-            "max_rss_mb": float(df["max_rss"].max())}
-
-
-def stage_costs(benchmark_root: str | Path, stage_of: Mapping[str, str] | None = None
-                ) -> pd.DataFrame:
-    """Cost per stage from every ``<root>/<stage>/**/*.tsv``: number of jobs, summed wall and CPU
-    time (the serial-equivalent cost; parallel jobs overlap in elapsed time) and the largest peak
-    memory. The stage is the first path component under ``benchmark_root``, or
-    ``stage_of[<path relative to the root>]`` for a job one stage runs for another (the studies'
-    impact runs: rule impact_run, benchmarked under ``impact/``, counted as ``studies``)."""
-    root = Path(benchmark_root)
-    stage_of = dict(stage_of or {})
-    rows = []
-    for path in sorted(root.glob("**/*.tsv")):
-        rel = path.relative_to(root)
-        if len(rel.parts) < 2:
-            raise ValueError(f"{path}: benchmark outside a stage folder; expected "
-                             f"{root}/<stage>/.../<job>.tsv")
-        rows.append({"stage": stage_of.get(rel.as_posix(), rel.parts[0]),
-                     **read_benchmark(path)})
-    columns = ["stage", "n_jobs", "wall_s", "cpu_s", "max_rss_mb"]
-    if not rows:
-        return pd.DataFrame(columns=columns)
-    df = pd.DataFrame(rows)
-    out = df.groupby("stage", sort=True).agg(
-        n_jobs=("wall_s", "size"), wall_s=("wall_s", "sum"),
-        cpu_s=("cpu_s", lambda s: s.sum(min_count=1)), max_rss_mb=("max_rss_mb", "max"))
-    return out.reset_index()[columns]
 
 
 #: config file stems that mark the smoke configuration (``--configfile config/smoke.yaml``)
@@ -125,8 +84,20 @@ class Banner:
         now = datetime.datetime.now().astimezone()
         return cls(tuple(str(f) for f in config_files), git_commit(cwd),
                    now.strftime("%Y-%m-%d %H:%M %Z"),
-                   f"{platform.node()} ({platform.system()} {platform.machine()}, "
-                   f"{os.cpu_count()} CPUs)")
+                   f"{platform.node()} ({cpu_model()}, {platform.system()} "
+                   f"{platform.machine()}, {os.cpu_count()} CPUs)")
+
+
+def cpu_model() -> str:
+    """The processor's name (``/proc/cpuinfo``'s first ``model name``), else the platform's."""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown processor"
 
 
 def git_commit(cwd: str | Path = ".") -> str | None:
