@@ -139,9 +139,10 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   max_dt_us: 2.0               # step bound: the pia-free model (cord alone ~35 us) would let the
                                # pellet move a node 10-20% of an element per step (pia: ~1 us)
   subcycle: 4                  # cord elements away from the pia step 4 x the pia's step (1: off).
-                               # 22 runs measured: maximum deformation within 0.01%, every other
-                               # reported output within ~1% of the unsubcycled runs, 47-49% fewer
-                               # element updates (docs/performance.md, "Subcycling")
+                               # 22 runs measured: maximum deformation within 0.01%, the other
+                               # outputs within ~1% of the unsubcycled runs (the stiff linear
+                               # pia's sampled ones more), 47-49% fewer element updates
+                               # (docs/performance.md, "Subcycling")
   end_at: end_time             # end_time | max_deformation (stop one field interval after the
                                # pellet turns back: all a mesh-convergence run needs) |
                                # separation (stop just after the pellet leaves the cord)
