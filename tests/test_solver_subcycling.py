@@ -27,16 +27,17 @@ V0 = 0.05  # m/s, peak of the initial mode
 DURATION = 5e-3  # s: 0.7 of the mode's period (~7 ms: top displacement peaks at 1.7 ms)
 
 
-def _column():
-    mesh = box_mesh((2e-3, 2e-3, LEVELS[-1]), (2, 2, 5))
-    mesh.nodes[:, 2] = LEVELS[np.rint(mesh.nodes[:, 2] / 0.8e-3).astype(int)]
-    mesh.part = (mesh.nodes[mesh.hexes, 2].mean(axis=1) > LEVELS[4]).astype(np.int8)
+def _column(levels=LEVELS):
+    mesh = box_mesh((2e-3, 2e-3, levels[-1]), (2, 2, 5))
+    mesh.nodes[:, 2] = levels[np.rint(mesh.nodes[:, 2] / (levels[-1] / 5)).astype(int)]
+    mesh.part = (mesh.nodes[mesh.hexes, 2].mean(axis=1) > levels[4]).astype(np.int8)
     mesh.part_names = ("core", "skin")
     return mesh
 
 
-def _engine(subcycle, dt_safety=0.9, viscosity=True, core=None, bcs=None):
-    mesh = _column()
+def _engine(subcycle, dt_safety=0.9, viscosity=True, core=None, bcs=None, levels=LEVELS,
+            v0=V0):
+    mesh = _column(levels)
     s = mesh.node_sets
     q = {} if viscosity else {"bulk_q1": 0.0, "bulk_q2": 0.0}
     if bcs is None:
@@ -44,7 +45,7 @@ def _engine(subcycle, dt_safety=0.9, viscosity=True, core=None, bcs=None):
     eng = Engine(mesh, {"core": PartSpec(core or build(CORE), "full"),
                         "skin": PartSpec(build(SKIN), "full")},
                  bcs=bcs, dt_safety=dt_safety, subcycle=subcycle, **q)
-    eng.v[:, 2] = V0 * np.sin(0.5 * np.pi * mesh.nodes[:, 2] / LEVELS[-1])
+    eng.v[:, 2] = v0 * np.sin(0.5 * np.pi * mesh.nodes[:, 2] / levels[-1])
     return eng, mesh
 
 
@@ -163,6 +164,56 @@ def test_energy_balance_closes_at_macro_times():
     # a macro step is N cycles, or N + 1 where the skin's step fell by more than the 1% slack
     # (measured: 2,725 macro steps in 11,025 cycles, 1.1% fewer than 11,025 / 4)
     assert 0.97 * len(macro) / 4.0 <= sum(macro) <= len(macro) / 4.0 + 1
+
+
+#: the column with a thin bottom layer: 0.0415 mm, whose step (0.0415 mm / c) is 4.15 x the skin's
+#: (0.1 mm / 10 c), so at N = 4 it is a large element that binds the macro step once it is
+#: compressed by ~4%; the initial mode at FAST_V0 compresses it by up to 25%
+THIN_BOTTOM = np.array([0.0, 0.0415, 1.0, 2.0, 3.9, 4.0]) * 1e-3
+FAST_V0 = 0.8  # m/s
+
+
+def _run(subcycle, duration=DURATION):
+    """The thin-bottom column to ``duration``: the top face's mean z displacement at the macro
+    times, the cycles and the engine."""
+    eng, mesh = _engine(subcycle, levels=THIN_BOTTOM, v0=FAST_V0)
+    top = mesh.node_sets["zmax"]
+    t, u = [0.0], [0.0]
+    while eng.t < duration:
+        eng.cycle()
+        if eng.synchronized:
+            t.append(eng.t)
+            u.append(float(np.mean(eng.x[top, 2] - mesh.nodes[top, 2])))
+    return np.interp(np.linspace(0.0, 0.98 * duration, 400), t, u), eng
+
+
+def test_a_compressed_large_element_is_promoted_not_obeyed():
+    """Compressed, the thin bottom layer would hold the macro step below four of the skin's
+    steps; instead its nodes become small at a macro time (one promotion) and the run keeps the
+    skin's step: cycles within 1% of the unsubcycled run's (measured +0.3%; without the
+    promotion +5.6%, the small step falling with the layer's), the top displacement within
+    1e-3 of the unsubcycled run's amplitude (measured 2.5e-4, as without the promotion)."""
+    plain, ref = _run(1)
+    sub, eng = _run(4)
+    clock = eng.subcycling
+    assert clock.promotions == 1
+    z = eng.X[:, 2]
+    assert np.array_equal(np.flatnonzero(clock.small_node), np.flatnonzero(
+        (z <= THIN_BOTTOM[1] + 1e-9) | (z >= THIN_BOTTOM[4] - 1e-9)))
+    assert abs(eng.cycles / ref.cycles - 1.0) < 0.01
+    assert np.abs(sub - plain).max() <= 1e-3 * np.abs(plain).max()
+
+
+def test_the_energy_balance_closes_across_a_promotion():
+    """A promoted node's kick at its promotion spans half the closed macro step and half its
+    next small step: the balance error of the thin-bottom run stays below 2e-4 of the largest
+    energy (measured 1.43e-4; kicking the promoted nodes as small ones at once, with half the
+    last small step instead of half the macro step, gives 3.2e-4)."""
+    eng, _ = _engine(4, levels=THIN_BOTTOM, v0=FAST_V0)
+    ds = run_dynamic(eng, RunSettings(end_time=4 * DURATION, output_interval=DURATION / 50))
+    assert eng.subcycling.promotions == 1
+    emax = max(float(ds.kinetic_energy.max()), float(ds.internal_energy.sum("part").max()))
+    assert np.abs(ds.energy_balance_error).max() <= 2e-4 * emax
 
 
 @pytest.mark.parametrize("kwargs, key", [({"subcycle": 0}, "subcycle"),

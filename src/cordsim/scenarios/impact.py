@@ -146,12 +146,14 @@ def run_settings(settings: ImpactSettings) -> RunSettings:
 
 @dataclass(frozen=True)
 class RunCost:
-    """What a run took: its dynamic cycles and element updates, and wall times (s) of the
-    dynamic run, of the whole run (a shared relaxation's counted in) and of the relaxation
-    (``restored``: taken from a shared relaxed state)."""
+    """What a run took: its dynamic cycles and element updates, the subcycling's promotions
+    (partitions after the first), and wall times (s) of the dynamic run, of the whole run (a
+    shared relaxation's counted in) and of the relaxation (``restored``: taken from a shared
+    relaxed state)."""
 
     cycles: int
     element_updates: int
+    promotions: int
     wall: float
     total_wall: float
     relax_wall: float
@@ -187,7 +189,8 @@ def run_impact(mesh, materials: Mapping[str, Mapping[str, Any]], pellet: Pellet,
     updates = eng.element_updates - updates0
     ds, fractions = with_outputs(eng, mesh, ds, pellet, settings, contact_y, in_contact)
     restored = relaxed_from is not None
-    cost = RunCost(cycles=int(ds.attrs["cycles"]), element_updates=updates, wall=wall,
+    cost = RunCost(cycles=int(ds.attrs["cycles"]), element_updates=updates,
+                   promotions=eng.subcycling.promotions, wall=wall,
                    total_wall=time.perf_counter() - wall0 + (relax_wall if restored else 0.0),
                    relax_wall=relax_wall, restored=restored)
     ds.attrs.update(run_attributes(ds, mesh, materials, pellet, settings, relaxed, force, cost,
@@ -297,4 +300,5 @@ def cost_attributes(cost: RunCost, n_elements: int) -> dict[str, Any]:
             "relax_wall_time_s": cost.relax_wall, "relax_restored": cost.restored,
             "ns_per_element_cycle": 1e9 * cost.wall / max(cost.cycles * n_elements, 1),
             "element_updates": cost.element_updates,
+            "subcycle_promotions": cost.promotions,
             "ns_per_element_update": 1e9 * cost.wall / max(cost.element_updates, 1)}

@@ -168,7 +168,7 @@ class Engine:
         self._node_sums = np.zeros((2, n_chunks(n_nodes)))  # scratch of leapfrog.finish_nodes
         self.external_work = 0.0
         self.kinetic = 0.0
-        self.dt_half = min(dt_safety * np.min(stable_dt0), self.max_dt)
+        self.dt_half = stable_step(stable_dt0, dt_safety, self.max_dt)
         self.free = np.ones((n_nodes, 3), dtype=bool)
         for bc in self.bcs:
             self.free[np.ix_(bc.nodes, bc.components)] = False

@@ -12,7 +12,11 @@ positions between macro times are the linear interpolation the small elements ne
 step is fixed when it opens: N x the small step, which is bounded by the small elements' step
 and by 1 / N of the step of every element that has a large node; if the small elements' step
 falls during it, the remaining time is split into more, shorter small steps, so the large nodes'
-step stays the one their kick assumed. Energies are consistent only at macro times
+step stays the one their kick assumed. The partition follows the elements' steps: where an
+element with a large node would hold the macro step below N small steps (a cord element
+flattened under the pellet), its nodes become small at that macro time (promoted; they stay
+small), so the few elements that stiffen run every cycle instead of every node taking shorter
+steps. Energies are consistent only at macro times
 (``synchronized``), where every node and element is at the same time. It adds a
 time-discretisation error that vanishes with the step (at second order without bulk viscosity:
 tests/test_solver_subcycling.py), so it is an option whose effect on the study's outputs is
@@ -37,6 +41,10 @@ from cordsim.solver.elements import point_rows, state_points
 #: a small step may exceed the small elements' fresh stable step by this fraction (within the
 #: 1 - dt_safety margin) before the macro step is split into more small steps
 _SUBSTEP_SLACK = 0.01
+#: a promotion takes every element with a large node whose step is below this multiple of the
+#: macro step, not only those that bind it now, so that a compressing region is promoted in a
+#: few partitions rather than one per macro step
+_PROMOTION_MARGIN = 2.0
 
 
 def stable_step(element_dt: np.ndarray, dt_safety: float, max_dt: float) -> float:
@@ -48,8 +56,8 @@ def stable_step(element_dt: np.ndarray, dt_safety: float, max_dt: float) -> floa
 class NoSubcycling:
     """One clock for every node and element: each cycle is a macro step of one step."""
 
-    n = 1
     synchronized = True
+    promotions = 0
 
     def __init__(self) -> None:
         self.macro_time = 0.0  # when the last macro step (the last cycle) opened
@@ -90,18 +98,25 @@ class Subcycling:
         self.large_elems = np.arange(0)  # elements with a large node (bound the macro step)
         self.synchronized = True  # this cycle opened a macro step: every node at one time
         self.macro_time = 0.0  # when the last macro step opened
+        self.promotions = 0  # partitions after the first (elements promoted to every cycle)
         self._macro_length = 0.0  # the length of the open one (it closes at the sum)
         self._substeps = 1  # small steps the open macro step was fixed to
         self._since = 0.0  # time since the last macro step opened: at a macro time, its length
+        self._promoted: np.ndarray | None = None  # nodes made small at this macro time
+        self._dt_next = 0.0  # the step next_step returned last
 
     def partition(self) -> None:
-        """Split nodes into small and large, and order each part's elements every-cycle first
-        (its material state permuted alike)."""
+        """The first partition: small nodes from the reference steps and :attr:`kept_small`."""
         dt0 = self._stable_dt0
         small = np.zeros(self._n_nodes, dtype=bool)
         small[self._hexes[dt0 < self.n * dt0.min()]] = True
         for nodes in self._kept_small():
             small[nodes] = True
+        self._reorder(small)
+
+    def _reorder(self, small: np.ndarray) -> None:
+        """Take ``small`` as the small nodes, and order each part's elements every-cycle first
+        (its material state permuted alike)."""
         has_small = small[self._hexes].any(axis=1)
         for p in self._parts:
             order = np.argsort(~has_small[p.elems], kind="stable")
@@ -141,12 +156,33 @@ class Subcycling:
         next small step of the open one."""
         dt_fast = stable_step(element_dt[self.fast_elems], dt_safety, max_dt)
         if not self.synchronized:
-            return self._substep(t, dt_fast)
-        dt_large = (dt_safety * float(np.min(element_dt[self.large_elems]))
-                    if self.large_elems.size else np.inf)
-        dt_next = min(dt_fast, dt_large / self._substeps)
+            self._dt_next = self._substep(t, dt_fast)
+            return self._dt_next
+        self._promoted = None
+        if self._substeps > 1 and self._large_step(element_dt, dt_safety) < self.n * dt_fast:
+            self._promote(element_dt, dt_safety, dt_fast)
+            dt_fast = stable_step(element_dt[self.fast_elems], dt_safety, max_dt)
+        dt_next = min(dt_fast, self._large_step(element_dt, dt_safety) / self._substeps)
         self._macro_length = self._substeps * dt_next
+        self._dt_next = dt_next
         return dt_next
+
+    def _large_step(self, element_dt: np.ndarray, dt_safety: float) -> float:
+        """The stable step of the elements with a large node (inf without one)."""
+        return (dt_safety * float(np.min(element_dt[self.large_elems]))
+                if self.large_elems.size else np.inf)
+
+    def _promote(self, element_dt: np.ndarray, dt_safety: float, dt_fast: float) -> None:
+        """Make small the nodes of every element with a large node whose step is below
+        :data:`_PROMOTION_MARGIN` x the macro step ``n dt_fast`` (at a macro time, where every
+        node is at one time), and partition again."""
+        slow = self.large_elems[dt_safety * element_dt[self.large_elems]
+                                < _PROMOTION_MARGIN * self.n * dt_fast]
+        small = self.small_node.copy()
+        small[self._hexes[slow]] = True
+        self._promoted = small & ~self.small_node
+        self._reorder(small)
+        self.promotions += 1
 
     def _substep(self, t: float, dt_fast: float) -> float:
         """The remaining time of the open macro step in equal steps no longer than ``dt_fast``
@@ -165,4 +201,9 @@ class Subcycling:
         large_kick = 0.5 * (self._since + self._macro_length) if macro else 0.0
         kick = np.where(self.small_node, dt_n, large_kick)
         span = np.where(self.small_node, moved, self._since if macro else 0.0)
+        if self._promoted is not None:
+            # from the macro step that closed to the first small step
+            kick[self._promoted] = 0.5 * (self._since + self._dt_next)
+            span[self._promoted] = self._since
+            self._promoted = None
         return kick, span
