@@ -423,9 +423,14 @@ def test_impact_run_resources_scale_with_the_mesh():
     def cost(h):
         return impact_run_resources({"element_size_mm": h})
 
-    assert cost(0.8) == {"threads": 1, "mem_mb": 1120, "runtime": 60}
-    assert cost(0.4)["threads"] == 1  # 96,000 elements
-    assert cost(0.2) == {"threads": 2, "mem_mb": 1000 + 12_000 * 64 // 100, "runtime": 60 * 256}
+    assert cost(0.8) == {"threads": 1, "priority": 0, "mem_mb": 1120, "runtime": 60}
+    assert cost(0.4)["priority"] == 0  # 96,000 elements
+    # 768,000 elements: long; its runs one thread each, first; its shared relaxation two
+    assert cost(0.2) == {"threads": 1, "priority": 1, "mem_mb": 1000 + 12_000 * 64 // 100,
+                         "runtime": 60 * 256}
+    relax = impact_run_resources({"element_size_mm": 0.2}, relaxation=True)
+    assert relax == {**cost(0.2), "threads": 2}
+    assert impact_run_resources({"element_size_mm": 0.4}, relaxation=True)["threads"] == 1
     assert cost(1.5)["runtime"] == 10  # floor: a job is never given less than 10 min
     with pytest.raises(ValueError, match="element_size_mm = 0 is invalid"):
         cost(0)

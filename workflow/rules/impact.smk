@@ -31,6 +31,7 @@ rule impact_relax:
     benchmark:
         "results/benchmarks/impact/relaxed/{group}.tsv"
     threads: lambda w: IMPACT.relax_resources(w.group)["threads"]
+    priority: lambda w: IMPACT.relax_resources(w.group)["priority"]
     resources:
         mem_mb=lambda w: IMPACT.relax_resources(w.group)["mem_mb"],
         runtime=lambda w: IMPACT.relax_resources(w.group)["runtime"],
@@ -62,6 +63,7 @@ rule impact_run:
     benchmark:
         "results/benchmarks/impact/{run}.tsv"
     threads: lambda w: IMPACT.run_resources(w.run)["threads"]
+    priority: lambda w: IMPACT.run_resources(w.run)["priority"]
     resources:  # by the run's mesh: a 0.2 mm run costs ~256x a 0.8 mm one
         mem_mb=lambda w: IMPACT.run_resources(w.run)["mem_mb"],
         runtime=lambda w: IMPACT.run_resources(w.run)["runtime"],

@@ -109,8 +109,8 @@ class ImpactPlan(Stage):
         return impact_run_resources(self.meshes[self.run(name)["mesh"]])
 
     def relax_resources(self, group: str) -> dict[str, int]:
-        """Relaxation ``group``'s cluster resources, by its mesh, as a run's."""
-        return impact_run_resources(self.meshes[self.relaxation(group)["mesh"]])
+        """Relaxation ``group``'s cluster resources, by its mesh."""
+        return impact_run_resources(self.meshes[self.relaxation(group)["mesh"]], relaxation=True)
 
     def deck_run(self, pellet: str) -> Mapping[str, Any]:
         """The spec of the validation run whose LS-DYNA deck is ``pellet``'s."""

@@ -165,20 +165,25 @@ def _key(spec: Mapping[str, Any]) -> str:
 REFERENCE_RUN = {"element_size_mm": 0.8, "n_elements": 12_000, "minutes": 30.0}
 
 
-#: elements from which an impact run takes two threads (the 0.2 mm quarter model, ~0.7 M: on the
-#: 2-core machine it would otherwise hold one core for hours while the other idles)
-TWO_THREADS_FROM = 300_000
+#: elements from which an impact job is long (the 0.2 mm quarter model, ~0.7 M elements, about
+#: an hour of CPU): such a job goes first (``priority`` 1, the others 0), so that the long jobs
+#: start early and the short ones fill the cores at the end; its relaxation takes two threads
+#: (the mesh's runs all wait for it), each run one, so two runs go side by side and neither core
+#: idles (docs/performance.md, "How it scales")
+LONG_FROM = 300_000
 
 
-def impact_run_resources(mesh: Mapping[str, Any]) -> dict[str, int]:
-    """``threads``, ``mem_mb`` and ``runtime`` (minutes, a 2x margin) for an impact run on
-    ``mesh`` (its catalogue entry, ``element_size_mm`` among its keys; :data:`REFERENCE_RUN`
-    scaled by h^-3 and h^-4)."""
+def impact_run_resources(mesh: Mapping[str, Any], relaxation: bool = False) -> dict[str, int]:
+    """``threads``, ``priority``, ``mem_mb`` and ``runtime`` (minutes, a 2x margin) for an impact
+    run on ``mesh`` (its catalogue entry, ``element_size_mm`` among its keys; :data:`REFERENCE_RUN`
+    scaled by h^-3 and h^-4), or for the relaxation its runs share (``relaxation``:
+    :data:`LONG_FROM`)."""
     element_size_mm = mesh["element_size_mm"]
     _check("element_size_mm", element_size_mm, element_size_mm > 0, "> 0")
     scale = REFERENCE_RUN["element_size_mm"] / element_size_mm
     n = REFERENCE_RUN["n_elements"] * scale**3
-    return {"threads": 2 if n >= TWO_THREADS_FROM else 1,
+    long = n >= LONG_FROM
+    return {"threads": 2 if long and relaxation else 1, "priority": int(long),
             "mem_mb": int(math.ceil(1000 + 0.01 * n)),
             "runtime": int(math.ceil(max(10.0, 2 * REFERENCE_RUN["minutes"] * scale**4)))}
 
