@@ -15,7 +15,7 @@ COSTS = load_costs(ROOT / "workflow" / "job_costs.csv")
 
 
 @pytest.mark.parametrize("rule, run, expected", [
-    ("impact_run", "III_mesh_h0.2", (2900.0, 2)),
+    ("impact_run", "III_mesh_h0.2", (4560.0, 1)),
     ("impact_run", "I_mesh_h0.4", (750.0, 1)),
     ("impact_run", "I_pia_t0", (60.0, 1)),          # the bare cord, not the 0.13 mm pia
     ("impact_run", "I_pia_t0.13", (140.0, 1)),
@@ -34,15 +34,15 @@ def test_each_run_gets_its_rows_cost(rule, run, expected):
 
 
 def test_summary_is_thread_time_over_cores():
-    """Three 0.2 mm runs (2 x 2900 thread-s each), six validation runs (430 s) and 10 small
-    jobs (5 s): 17,400 + 2,580 + 50 = 20,030 thread-s, over 2 cores 10,015 s = 2 h 47 min; a
-    rule under a minute of thread time is counted among the short jobs."""
+    """Three 0.2 mm runs (4560 thread-s each), six validation runs (430 s) and 10 small jobs
+    (5 s): 13,680 + 2,580 + 50 = 16,310 thread-s, over 2 cores 8,155 s = 2 h 16 min; a rule
+    under a minute of thread time is counted among the short jobs."""
     jobs = ([("impact_run", f"{p}_mesh_h0.2") for p in ("I", "II", "III")]
             + [("impact_run", f"{p}_{r}") for p in ("I", "II", "III")
                for r in ("overstress", "normalized")] + [("fig7", "")] * 10)
     text = summary(jobs, COSTS, 2)
-    assert text.startswith("This run: 19 jobs, about 2 h 47 min with 2 cores")
-    assert "  impact_run: 9 jobs, about 5 h 33 min of thread time" in text
+    assert text.startswith("This run: 19 jobs, about 2 h 16 min with 2 cores")
+    assert "  impact_run: 9 jobs, about 4 h 31 min of thread time" in text
     assert text.endswith("and 10 short jobs of 1 rule")
 
 
