@@ -176,8 +176,8 @@ LONG_FROM = 300_000
 def impact_run_resources(mesh: Mapping[str, Any], relaxation: bool = False) -> dict[str, int]:
     """``threads``, ``priority``, ``mem_mb`` and ``runtime`` (minutes, a 2x margin) for an impact
     run on ``mesh`` (its catalogue entry, ``element_size_mm`` among its keys; :data:`REFERENCE_RUN`
-    scaled by h^-3 and h^-4), or for the relaxation its runs share (``relaxation``:
-    :data:`LONG_FROM`)."""
+    scaled by h^-3 and h^-4); with ``relaxation``, for the relaxed state its runs share, which
+    takes two threads on a long mesh (:data:`LONG_FROM`)."""
     element_size_mm = mesh["element_size_mm"]
     _check("element_size_mm", element_size_mm, element_size_mm > 0, "> 0")
     scale = REFERENCE_RUN["element_size_mm"] / element_size_mm
