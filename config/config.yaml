@@ -220,9 +220,14 @@ indentation:                 # Fradet et al. (2016), paper "Transverse Indentati
 
 # Sim-to-real gap diagnosis (cordsim.gap, workflow/rules/gap.smk, docs/gap.md).
 gap:                         # sim-to-real gap diagnosis (docs/gap.md)
-  enabled: false             # off: the default run is the paper's stages; the gap stage is
-                             # opt-in: config/gap_medium.yaml (workstation) or
-                             # config/gap_full.yaml (cluster; docs/gap.md "Cost")
+  enabled: false             # the library and blind suite, opt-in: config/gap_medium.yaml
+                             # (workstation, hours) or config/gap_full.yaml (cluster; docs/gap.md
+                             # "Cost")
+  example:                   # the default run's gap stage (under a minute): a shipped VIRTUAL
+    enabled: true            # experiment with a known hidden effect diagnosed through the
+    experiment_dir: examples/diagnose/experiment   # shipped library, set beside its truth
+    truth: examples/diagnose/truth/truth.json      # (results/tables/gap_example.csv)
+    library: data/gap_library/medium
   candidates: [rate_extension, cord_damage, pia_failure, fluid_flow]
   cases:                     # experimental conditions simulated for the library and trials
     impact_pellets: [I, II, III]

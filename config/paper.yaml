@@ -1,6 +1,8 @@
 # The paper's stages only (materials, indentation, impact, studies, figures, tables, report): the
-# same run as the default `snakemake -j2`, which leaves the gap stage out; kept so that a command
-# can name it explicitly:
+# default `snakemake -j2` without its gap example (under a minute: results/tables/gap_example.csv),
+# so that a command can name the paper's run alone:
 #   snakemake -j2 --configfile config/paper.yaml
 gap:
   enabled: false
+  example:
+    enabled: false

@@ -3,6 +3,7 @@ targets, meshes, materials, indentation, impact, studies, gap, figures): what ea
 workflow/rules/ reads, built from the shipped configurations."""
 
 import copy
+import json
 import re
 import shutil
 from pathlib import Path
@@ -15,7 +16,7 @@ from cordsim.config.validate import ConfigError
 from cordsim.config.workflow import check_start
 from cordsim.plan.common import config_files
 from cordsim.plan.figures import REPORT, figures_plan, unbenchmarked
-from cordsim.plan.gap import gap_plan
+from cordsim.plan.gap import EXAMPLE_TABLE, gap_plan
 from cordsim.plan.impact import impact_plan, relax_group
 from cordsim.plan.indentation import indentation_plan
 from cordsim.plan.materials import materials_plan
@@ -195,8 +196,15 @@ def test_the_default_run_ends_in_the_report_and_the_reproduction_table(stages):
         for s in ("materials", "indentation", "impact", "studies")]
 
 
-def test_a_disabled_gap_stage_adds_no_target(paper):
-    assert gap_plan(paper).targets == ()
+def test_a_disabled_gap_stage_adds_only_its_example(paper):
+    plan = gap_plan(paper)
+    assert plan.targets == ("results/gap/example/gap_report.json", EXAMPLE_TABLE)
+    assert gap_plan(merged(paper, {"gap": {"example": {"enabled": False}}})).targets == ()
+    ex = plan.example
+    folder = ROOT / ex["experiment_dir"]
+    assert [ROOT / f for f in ex["curves"]] == sorted((folder / "impact").glob("*.csv"))
+    runs = json.loads((ROOT / ex["library_files"][0]).read_text())["runs"]
+    assert ex["library_files"][1:] == [f"{ex['library']}/runs/{r}.nc" for r in sorted(runs)]
 
 
 def test_gap_confirmation_runs_get_their_own_channel_only(smoke):
@@ -230,7 +238,7 @@ def test_the_gap_stage_adds_its_figure_and_tables_to_the_report(paper, smoke):
     off, on = (figures_plan(c, Stages(), meshes_plan(c).catalogue) for c in (paper, smoke))
     assert off.virtual_figures == ["fig3", "fig4", "fig5"]  # no user data ships
     assert on.virtual_figures == ["fig3", "fig4", "fig5", "gap_blind"]
-    assert set(on.tables) > set(off.tables)
+    assert set(on.tables) > set(off.tables) and EXAMPLE_TABLE in off.tables.values()
     assert on.expected[:14] == [f"results/figures/fig{i}.png" for i in range(1, 14)] + [
         "results/figures/gap_blind.png"]
 

@@ -208,16 +208,7 @@ def _add_diagnose(p: argparse.ArgumentParser) -> None:
 
 def _cmd_diagnose(args: argparse.Namespace) -> int:
     from cordsim.gap import pipeline
-    if not Path(args.experiment_dir).is_dir():
-        raise ValueError(f"EXPERIMENT_DIR = {args.experiment_dir!r}: not a directory")
-    library_dir = args.library or pipeline.SHIPPED_LIBRARY
-    config = args.config or (pipeline.shipped_configuration(library_dir) if args.library is None
-                             else [])
-    cfg = pipeline.load_config(config)
-    library = pipeline.load_library(library_dir, cfg)
-    rep = pipeline.diagnose_dir(args.experiment_dir, args.out, library,
-                                pipeline.diagnosis_settings(cfg), pipeline.nuisance(cfg),
-                                pipeline.emulator_options(cfg["gap"]["library"]))
+    rep = pipeline.diagnose_through(args.experiment_dir, args.out, args.library, args.config)
     print(f"cause: {rep.cause} ({rep.cause_reason}); report in {args.out}")
     return 0
 

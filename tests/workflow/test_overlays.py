@@ -37,14 +37,16 @@ def planned_jobs(smoke_dir, overlays, targets=(), force=False):
     return parse_job_stats(out.stdout + out.stderr)
 
 
-def test_default_run_is_the_papers_stages_without_the_gap_stage(smoke_dir):
-    """`snakemake -j2` with no config file (config/config.yaml: gap.enabled false) plans the
-    paper's stages and no gap job, as config/paper.yaml does; config/smoke.yaml turns the gap
-    stage on for CI, and config/gap_medium.yaml and config/gap_full.yaml for a user."""
-    for overlays in ([], ["config/paper.yaml"]):
+def test_default_run_is_the_papers_stages_and_the_gap_example(smoke_dir):
+    """`snakemake -j2` with no config file (config/config.yaml: gap.enabled false,
+    gap.example on) plans the paper's stages and of the gap stage only its example (the shipped
+    folder through the shipped library); config/paper.yaml the paper's stages alone;
+    config/smoke.yaml turns the whole gap stage on for CI, and config/gap_medium.yaml and
+    config/gap_full.yaml for a user."""
+    for overlays, gap_jobs in (([], {"gap_example": 1}), (["config/paper.yaml"], {})):
         jobs = planned_jobs(smoke_dir, overlays, force=True)
         assert "impact_run" in jobs and "report" in jobs, jobs
-        assert not [rule for rule in jobs if rule.startswith("gap_")], (overlays, jobs)
+        assert {r: n for r, n in jobs.items() if r.startswith("gap_")} == gap_jobs, overlays
     for overlay in ("config/smoke.yaml", "config/gap_medium.yaml", "config/gap_full.yaml"):
         jobs = planned_jobs(smoke_dir, [overlay], force=True)
         assert jobs.get("gap_blind_summary") == 1, (overlay, jobs)

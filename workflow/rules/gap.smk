@@ -8,7 +8,7 @@
 # (cordsim.gap.library.RUN_SETTINGS), only for the channels of its cases (None or absent
 # otherwise), so that a value of the other channel never reruns it.
 
-from cordsim.plan.gap import gap_plan
+from cordsim.plan.gap import EXAMPLE_TABLE, gap_plan
 
 GAP = STAGES.add(gap_plan(config))
 
@@ -218,6 +218,35 @@ rule gap_diagnose_experimental:
         "../envs/cordsim.yaml"
     script:
         "../scripts/gap_diagnose.py"
+
+
+# The default run's gap stage (gap.example): the shipped example folder, virtual trials with a
+# known hidden effect, diagnosed through the shipped library, and the answer beside the truth
+rule gap_example:
+    input:
+        curves=GAP.example["curves"],
+        truth=GAP.example["truth"],
+        library=GAP.example["library_files"],
+    output:
+        json="results/gap/example/gap_report.json",
+        other=GAP.example["report_files"],
+        table=EXAMPLE_TABLE,
+    params:
+        # the folders, from the files they hold (the curves lie in <folder>/impact/)
+        experiment_dir=lambda w, input: os.path.dirname(os.path.dirname(input.curves[0])),
+        library=lambda w, input: os.path.dirname(input.library[0]),
+    log:
+        "results/logs/gap/example.log",
+    benchmark:
+        "results/benchmarks/gap/example.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/cordsim.yaml"
+    script:
+        "../scripts/gap_example.py"
 
 
 # The finite-element model as the judge of each blind diagnosis (cordsim.gap.confirm): its

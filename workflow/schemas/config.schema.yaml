@@ -329,10 +329,19 @@ properties:
   gap:
     type: object
     additionalProperties: false
-    required: [enabled, candidates, cases, library, nuisance, diagnosis, virtual, paper,
-               discrimination, blind]
+    required: [enabled, example, candidates, cases, library, nuisance, diagnosis, virtual,
+               paper, discrimination, blind]
     properties:
       enabled: {type: boolean}
+      example:
+        type: object
+        additionalProperties: false
+        required: [enabled, experiment_dir, truth, library]
+        properties:
+          enabled: {type: boolean}
+          experiment_dir: {type: string}
+          truth: {type: string}
+          library: {type: string}
       candidates:
         type: array
         minItems: 1

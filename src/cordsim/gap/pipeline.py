@@ -5,6 +5,8 @@ The command line reads the configuration (``config/config.yaml`` with any overla
 workflow's Snakefile uses, so the two cannot disagree on what a setting means.
 
 * :func:`diagnose_dir`: trials of an experiment directory -> report files;
+* :func:`diagnose_through`: the same through a library folder and its configuration (by
+  default the shipped library's own), as ``cordsim diagnose`` and the workflow's example run it;
 * :func:`load_library`: the library runs of a folder (the shipped one, :data:`SHIPPED_LIBRARY`,
   checked against the configuration; or one the workflow built, ``results/gap/library``);
 * :func:`virtual_experiment`: a virtual data set with a hidden effect, on the virtual meshes;
@@ -129,6 +131,23 @@ def diagnose_dir(experiment_dir: str | Path, out_dir: str | Path,
     rep = diagnose(trials, ems, settings, checks)
     gap_report.write(rep, out_dir)
     return rep
+
+
+def diagnose_through(experiment_dir: str | Path, out_dir: str | Path,
+                     library_dir: str | Path | None = None,
+                     config: Sequence[str | Path] = ()) -> Diagnosis:
+    """:func:`diagnose_dir` through the runs of ``library_dir`` (None: :data:`SHIPPED_LIBRARY`)
+    with the configuration files ``config`` (empty: the shipped library's own, or
+    config/config.yaml for a folder of runs the workflow built)."""
+    if not Path(experiment_dir).is_dir():
+        raise ValueError(f"EXPERIMENT_DIR = {str(experiment_dir)!r}: not a directory")
+    library_dir = SHIPPED_LIBRARY if library_dir is None else library_dir
+    if not config and (Path(library_dir) / shipped.MANIFEST).is_file():
+        config = shipped_configuration(library_dir)
+    cfg = load_config(config)
+    return diagnose_dir(experiment_dir, out_dir, load_library(library_dir, cfg),
+                        diagnosis_settings(cfg), nuisance(cfg),
+                        emulator_options(cfg["gap"]["library"]))
 
 
 def virtual_experiment(out: str | Path, effects: Mapping[str, Mapping[str, float] | None],

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cordsim.data.experimental import find_files
+from cordsim.plan.gap import EXAMPLE_TABLE
 from cordsim.plan.targets import REPRODUCTION_TABLE, Stage, Stages
 
 #: the report page
@@ -44,6 +45,11 @@ GAP_TABLES = {
     "virtual)": "results/tables/gap_discrimination.csv",
     "Gap diagnosis: the added case that would separate what the calibration cannot "
     "(emulator-level, virtual)": "results/tables/gap_recommendation.csv",
+}
+#: the default run's gap stage (gap.example): a virtual experiment's diagnosis beside its truth
+EXAMPLE_TABLES = {
+    "Gap diagnosis of the shipped example: virtual trials with a known hidden effect, "
+    "diagnosed through the shipped library, beside the truth (virtual)": EXAMPLE_TABLE,
 }
 #: the figures whose stage falls back to virtual (generated) data when data/experimental/<kind>
 #: holds no user files: the material fits (Figs 4-5) and the trial averages of Fig. 3 (the
@@ -88,7 +94,8 @@ def figures_plan(config: Mapping[str, Any], stages: Stages,
                              f"allowed: one of {sorted(meshes)} (meshes.builds)")
     gap = config["gap"]["enabled"]
     figures = [*FIGURES, *([GAP_FIGURE] if gap else [])]
-    tables = {**TABLES, **(GAP_TABLES if gap else {})}
+    tables = {**TABLES, **(GAP_TABLES if gap else {}),
+              **(EXAMPLE_TABLES if config["gap"]["example"]["enabled"] else {})}
     virtual = sorted((f for f, kind in FIGURE_DATA_KIND.items() if not find_files(kind)),
                      key=lambda f: int(f[3:]))
     return FiguresPlan(

@@ -1,7 +1,8 @@
 """The gap stage's plan (workflow/rules/gap.smk; docs/gap.md): the library's runs
 (:func:`cordsim.gap.library.plan`, ``<effect>__<case>__<d|v>_<k>``, one job each, with the
 parameters :func:`cordsim.gap.jobs.job_params` gives them), the blind suite's cases and the
-finite-element confirmation runs of each diagnosis, and what the diagnosis rules share."""
+finite-element confirmation runs of each diagnosis, what the diagnosis rules share, and the
+default run's gap stage (``gap.example``: the shipped example through the shipped library)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,11 @@ import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from cordsim.data.experimental import find_files
+from cordsim.gap import shipped
 from cordsim.gap.confirm import ROLES
 from cordsim.gap.fit import model_names
 from cordsim.gap.jobs import impact_section, job_params, materials
@@ -20,6 +23,7 @@ from cordsim.gap.pipeline import emulator_options
 from cordsim.gap.shipped import sample
 from cordsim.gap.space import BASELINE, REFINED
 from cordsim.gap.virtual_experiment import trial_ids
+from cordsim.io import listed
 from cordsim.plan.targets import Stage
 
 #: the files of a diagnosis report, the JSON first (its rule's named output)
@@ -72,7 +76,12 @@ class GapPlan(Stage):
     emulator_options`); ``diagnosis_params``: what every diagnosis rule takes (diagnosis,
     candidates, nuisance, emulator); ``paper_models``: every candidate and, as the diagnosis
     ranks them, every pair; ``user_curves``: the digitised curves a user placed in
-    data/experimental/{impact,indentation}/ (none ship), diagnosed when present."""
+    data/experimental/{impact,indentation}/ (none ship), diagnosed when present.
+
+    Example (``gap.example``; its targets stand when it is enabled, whether or not the gap
+    stage is): ``example``: ``experiment_dir``, ``truth`` and ``library`` (folders and file as
+    configured), ``curves`` (the folder's trial files), ``library_files`` (the manifest and
+    the library's runs) and ``report_files`` (its report after the JSON)."""
 
     library: dict[str, dict[str, Any]]
     jobs: dict[str, dict[str, Any]]
@@ -103,6 +112,23 @@ class GapPlan(Stage):
     diagnosis_params: dict[str, Any]
     paper_models: list[str]
     user_curves: list[str]
+    example: dict[str, Any]
+
+
+#: the example's table (its rows set the diagnosis beside the truth: cordsim.gap.example)
+EXAMPLE_TABLE = "results/tables/gap_example.csv"
+
+
+def _example(gap: Mapping[str, Any]) -> dict[str, Any]:
+    """What rule gap_example takes of ``gap.example``."""
+    ex = gap["example"]
+    folder, library = Path(ex["experiment_dir"]), Path(ex["library"])
+    return {"experiment_dir": str(folder), "truth": ex["truth"], "library": str(library),
+            "curves": [str(p) for kind in ("impact", "indentation")
+                       for p in listed(folder / kind, "*.csv")],
+            "library_files": [str(library / shipped.MANIFEST),
+                              *(str(p) for p in listed(library / "runs", "*.nc"))],
+            "report_files": [f"results/gap/example/{f}" for f in REPORT_FILES[1:]]}
 
 
 def _confirm_case(config: Mapping[str, Any], case: Case) -> dict[str, Any]:
@@ -136,6 +162,8 @@ def gap_plan(config: Mapping[str, Any]) -> GapPlan:
                "results/tables/gap_blind_thresholds.csv", "results/figures/gap_blind.png",
                "results/figures/gap_blind.pdf", "results/tables/gap_paper.csv",
                *(["results/gap/experimental/gap_report.json"] if user_curves else []))
+    example_targets = (("results/gap/example/gap_report.json", EXAMPLE_TABLE)
+                       if gap["example"]["enabled"] else ())
     return GapPlan(
         library=library, jobs={run: job_params(config, entry) for run, entry in library.items()},
         library_files=[library_file(run) for run in runs],
@@ -166,4 +194,5 @@ def gap_plan(config: Mapping[str, Any]) -> GapPlan:
         diagnosis_params={"diagnosis": gap["diagnosis"], "candidates": gap["candidates"],
                           "nuisance": gap["nuisance"], "emulator": emulator},
         paper_models=model_names(gap["candidates"], gap["diagnosis"]["pairs"])[1:],
-        user_curves=user_curves, targets=targets if gap["enabled"] else ())
+        user_curves=user_curves, example=_example(gap),
+        targets=(*(targets if gap["enabled"] else ()), *example_targets))
