@@ -17,7 +17,7 @@ echo "== smoke workflow"
 smoke=${SMOKE_DIR:-.smoke}
 rm -rf "$smoke"
 mkdir -p "$smoke"
-cp -r Snakefile workflow config data "$smoke"/
+cp -r Snakefile workflow config data examples "$smoke"/
 (cd "$smoke" && snakemake -j2 --configfile config/smoke.yaml --show-failed-logs)
 echo "== smoke workflow finished: outputs in $smoke/results"
 

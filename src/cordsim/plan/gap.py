@@ -162,6 +162,11 @@ def gap_plan(config: Mapping[str, Any]) -> GapPlan:
                "results/tables/gap_blind_thresholds.csv", "results/figures/gap_blind.png",
                "results/figures/gap_blind.pdf", "results/tables/gap_paper.csv",
                *(["results/gap/experimental/gap_report.json"] if user_curves else []))
+    example = _example(gap)
+    if gap["example"]["enabled"] and not example["curves"]:
+        raise ValueError(f"gap.example.experiment_dir = {example['experiment_dir']!r} holds no "
+                         "impact/*.csv or indentation/*.csv; allowed: an experiment folder "
+                         "(examples/diagnose/experiment ships), or gap.example.enabled: false")
     example_targets = (("results/gap/example/gap_report.json", EXAMPLE_TABLE)
                        if gap["example"]["enabled"] else ())
     return GapPlan(
@@ -194,5 +199,5 @@ def gap_plan(config: Mapping[str, Any]) -> GapPlan:
         diagnosis_params={"diagnosis": gap["diagnosis"], "candidates": gap["candidates"],
                           "nuisance": gap["nuisance"], "emulator": emulator},
         paper_models=model_names(gap["candidates"], gap["diagnosis"]["pairs"])[1:],
-        user_curves=user_curves, example=_example(gap),
+        user_curves=user_curves, example=example,
         targets=(*(targets if gap["enabled"] else ()), *example_targets))
