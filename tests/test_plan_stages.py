@@ -204,7 +204,8 @@ def test_a_disabled_gap_stage_adds_only_its_example(paper):
     folder = ROOT / ex["experiment_dir"]
     assert [ROOT / f for f in ex["curves"]] == sorted((folder / "impact").glob("*.csv"))
     runs = json.loads((ROOT / ex["library_files"][0]).read_text())["runs"]
-    assert ex["library_files"][1:] == [f"{ex['library']}/runs/{r}.nc" for r in sorted(runs)]
+    library = paper["gap"]["example"]["library"]
+    assert ex["library_files"][1:] == [f"{library}/runs/{r}.nc" for r in sorted(runs)]
     nowhere = merged(paper, {"gap": {"example": {"experiment_dir": "examples/nowhere"}}})
     with pytest.raises(ValueError, match=r"^gap.example.experiment_dir = 'examples/nowhere' "
                                          r"holds no impact/\*.csv"):

@@ -79,9 +79,9 @@ class GapPlan(Stage):
     data/experimental/{impact,indentation}/ (none ship), diagnosed when present.
 
     Example (``gap.example``; its targets stand when it is enabled, whether or not the gap
-    stage is): ``example``: ``experiment_dir``, ``truth`` and ``library`` (folders and file as
-    configured), ``curves`` (the folder's trial files), ``library_files`` (the manifest and
-    the library's runs) and ``report_files`` (its report after the JSON)."""
+    stage is): ``example``: ``experiment_dir`` and ``truth`` (as configured), ``curves`` (the
+    folder's trial files), ``library_files`` (the shipped library's manifest and runs; the rule
+    finds the folders from its files) and ``report_files`` (its report after the JSON)."""
 
     library: dict[str, dict[str, Any]]
     jobs: dict[str, dict[str, Any]]
@@ -123,7 +123,7 @@ def _example(gap: Mapping[str, Any]) -> dict[str, Any]:
     """What rule gap_example takes of ``gap.example``."""
     ex = gap["example"]
     folder, library = Path(ex["experiment_dir"]), Path(ex["library"])
-    return {"experiment_dir": str(folder), "truth": ex["truth"], "library": str(library),
+    return {"experiment_dir": str(folder), "truth": ex["truth"],
             "curves": [str(p) for kind in ("impact", "indentation")
                        for p in listed(folder / kind, "*.csv")],
             "library_files": [str(library / shipped.MANIFEST),
