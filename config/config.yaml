@@ -153,6 +153,10 @@ studies:                       # the impact studies, every pellet of impact.pell
   mesh_convergence:            # paper: Richardson extrapolation over 0.8 / 0.4 / 0.2 mm
     meshes: [impact_h0.2_t0.13_quarter, impact_h0.4_t0.13_quarter,
              impact_h0.8_t0.13_quarter]        # fine to coarse (Celik et al. 2008 order)
+    pellets: [I]               # paper: "a model" at three mesh sizes. Pellet I: its meshes
+                               # differed most when all three triplets ran (0.47% against 0.24
+                               # and 0.31%, at 4.5 m/s: docs/notes/2026-12-performance-history.md);
+                               # [I, II, III] repeats it per pellet (+2 h of CPU: two 0.2 mm runs)
     safety_factor: 1.25        # Celik et al. (2008): Fs = 1.25 for three or more grids
     asymptotic_tolerance: 0.1  # in the asymptotic range when |GCI_32 / (r21^p GCI_21) - 1| <= 0.1
     impact:                    # impact keys these runs override (the same on all three meshes):

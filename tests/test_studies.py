@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDIES = {
     "mesh_convergence": {"meshes": ["impact_h0.2_t0.13_quarter", "impact_h0.4_t0.13_quarter",
                                     "impact_h0.8_t0.13_quarter"],
+                         "pellets": ["I", "II", "III"],
                          "safety_factor": 1.25, "asymptotic_tolerance": 0.1},
     "velocity": {"levels": ["min", "average", "max"]},
     "pia": {"meshes": ["impact_h0.8_t0_quarter", "impact_h0.8_t0.13_quarter",
@@ -97,6 +98,20 @@ def test_convergence_overrides_apply_to_the_whole_triplet_only(config):
     assert sp.runs["II_velocity_max"]["section"]["end_at"] == base["end_at"] == "end_time"
 
 
+def test_convergence_repeats_only_the_pellets_it_names(config):
+    # one pellet's triplet (the default): the other pellets get no convergence runs, and their
+    # velocity and pia members are the same as with all three
+    studies = {**STUDIES, "mesh_convergence": {**STUDIES["mesh_convergence"], "pellets": ["I"]}}
+    _, one = _plan(config, studies)
+    _, every = _plan(config)
+    assert list(one.members["mesh_convergence"]) == ["I"]
+    assert one.members["mesh_convergence"]["I"] == every.members["mesh_convergence"]["I"]
+    assert set(every.runs) - set(one.runs) == {f"{p}_mesh_h{h}" for p in ("II", "III")
+                                               for h in ("0.2", "0.4")}
+    for study in ("velocity", "pia"):
+        assert one.members[study] == every.members[study]
+
+
 def test_velocity_and_pia_overrides_end_their_runs_at_separation(config):
     """With ``end_at: separation`` on the velocity and pia studies every run of theirs ends there,
     the 0.13 mm Ogden pia member included: no longer the validation run (which goes on to
@@ -139,6 +154,8 @@ def test_plan_is_independent_of_config_key_order(config):
     ({"mesh_convergence": {"meshes": ["impact_h0.8_t0.13_quarter", "impact_h0.4_t0.13_quarter",
                                       "impact_h0.2_t0.13_quarter"]}},
      "three meshes, fine to coarse"),
+    ({"mesh_convergence": {"pellets": ["IV"]}},
+     r"mesh_convergence.pellets = 'IV' is invalid; allowed: pellets of impact.pellets: \['I'"),
     ({"velocity": {"levels": ["fast"]}}, r"velocity.levels = 'fast' is invalid; allowed: \['min'"),
     ({"pia": {"meshes": [], "linear_material": "pia"}}, "pia.linear_material = 'pia'"),
 ])

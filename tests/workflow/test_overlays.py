@@ -40,13 +40,17 @@ def planned_jobs(smoke_dir, overlays, targets=(), force=False):
 def test_default_run_is_the_papers_stages_and_the_gap_example(smoke_dir):
     """`snakemake -j2` with no config file (config/config.yaml: gap.enabled false,
     gap.example on) plans the paper's stages and of the gap stage only its example (the shipped
-    folder through the shipped library); config/paper.yaml the paper's stages alone;
-    config/smoke.yaml turns the whole gap stage on for CI, and config/gap_medium.yaml and
-    config/gap_full.yaml for a user."""
-    for overlays, gap_jobs in (([], {"gap_example": 1}), (["config/paper.yaml"], {})):
-        jobs = planned_jobs(smoke_dir, overlays, force=True)
+    folder through the shipped library); config/paper.yaml the paper's stages alone, in one
+    QLV reading (no reading comparison, half the validation runs); config/smoke.yaml turns the
+    whole gap stage on for CI, and config/gap_medium.yaml and config/gap_full.yaml for a user."""
+    default = planned_jobs(smoke_dir, [], force=True)
+    paper = planned_jobs(smoke_dir, ["config/paper.yaml"], force=True)
+    for jobs, gap_jobs in ((default, {"gap_example": 1}), (paper, {})):
         assert "impact_run" in jobs and "report" in jobs, jobs
-        assert {r: n for r, n in jobs.items() if r.startswith("gap_")} == gap_jobs, overlays
+        assert {r: n for r, n in jobs.items() if r.startswith("gap_")} == gap_jobs, jobs
+    assert default["impact_qlv_reading"] == 1 and "impact_qlv_reading" not in paper
+    assert default["impact_run"] - paper["impact_run"] == 3  # I-III in the second reading
+    assert default["indentation_run"] > paper["indentation_run"]
     for overlay in ("config/smoke.yaml", "config/gap_medium.yaml", "config/gap_full.yaml"):
         jobs = planned_jobs(smoke_dir, [overlay], force=True)
         assert jobs.get("gap_blind_summary") == 1, (overlay, jobs)

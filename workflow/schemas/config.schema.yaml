@@ -505,7 +505,7 @@ properties:
       mesh_convergence:
         type: object
         additionalProperties: false
-        required: [meshes, safety_factor, asymptotic_tolerance]
+        required: [meshes, pellets, safety_factor, asymptotic_tolerance]
         properties:
           meshes:
             type: array
@@ -514,6 +514,12 @@ properties:
             uniqueItems: true
             items: {type: string, pattern: "^impact_h[0-9.]+_t[0-9.]+_(quarter|half|full)$"}
             description: three impact meshes, fine to coarse
+          pellets:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
+            description: the impact pellets whose runs the three meshes repeat
           safety_factor: {type: number, minimum: 1, maximum: 3}
           asymptotic_tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           impact: {$ref: "#/$defs/study_impact"}

@@ -20,7 +20,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cordsim.gap.answer import SET_SEPARATOR  # noqa: E402
 from cordsim.gap.diagnosis import CaseMeasures, CaseMetrics, Diagnosis  # noqa: E402
 from cordsim.io import atomic_path, save_figure, write_json  # noqa: E402
 

@@ -21,7 +21,7 @@ from pathlib import Path
 #: seconds of a job whose rule has no measured cost (a table, a figure, a copy)
 SMALL_JOB_S = 5.0
 #: the configurations whose job times workflow/job_costs.csv holds: the default run (config.yaml
-#: alone, or with paper.yaml, which names the same run)
+#: alone) and the paper's (with paper.yaml: the same jobs, fewer of them)
 MEASURED_CONFIGS = frozenset({"config/config.yaml", "config/paper.yaml"})
 
 

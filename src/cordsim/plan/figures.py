@@ -11,6 +11,7 @@ from typing import Any
 
 from cordsim.data.experimental import find_files
 from cordsim.plan.gap import EXAMPLE_TABLE
+from cordsim.plan.impact import QLV_TABLE, compares_readings
 from cordsim.plan.targets import REPRODUCTION_TABLE, Stage, Stages
 
 #: the report page
@@ -21,7 +22,7 @@ FIGURES = tuple(f"fig{i}" for i in range(1, 14))
 TABLES = {
     "Table 1: material parameters, fitted vs paper": "results/tables/table1.csv",
     "Mesh quality": "results/meshes/quality.csv",
-    "QLV reading: both readings vs the paper's impact numbers": "results/tables/qlv_reading.csv",
+    "QLV reading: both readings vs the paper's impact numbers": QLV_TABLE,
     "Mesh convergence: Richardson extrapolation and GCI (Celik et al. 2008)":
         "results/tables/richardson.csv",
     "Pia study: thickness and linear elastic pia": "results/tables/pia_study.csv",
@@ -94,7 +95,9 @@ def figures_plan(config: Mapping[str, Any], stages: Stages,
                              f"allowed: one of {sorted(meshes)} (meshes.builds)")
     gap = config["gap"]["enabled"]
     figures = [*FIGURES, *([GAP_FIGURE] if gap else [])]
-    tables = {**TABLES, **(GAP_TABLES if gap else {}),
+    tables = {heading: table for heading, table in TABLES.items()
+              if table != QLV_TABLE or compares_readings(impact)}
+    tables = {**tables, **(GAP_TABLES if gap else {}),
               **(EXAMPLE_TABLES if config["gap"]["example"]["enabled"] else {})}
     virtual = sorted((f for f, kind in FIGURE_DATA_KIND.items() if not find_files(kind)),
                      key=lambda f: int(f[3:]))

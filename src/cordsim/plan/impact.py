@@ -50,6 +50,15 @@ def plan(section: Mapping[str, Any], materials: Mapping[str, Mapping[str, Any]],
 
 #: the impact stage's figures (rule impact_figure)
 FIGURES = ("fig7", "fig8", "fig9", "fig12", "fig13")
+#: the table setting the QLV readings side by side (rule impact_qlv_reading), written when
+#: ``impact.readings`` names both (:func:`compares_readings`)
+QLV_TABLE = "results/tables/qlv_reading.csv"
+
+
+def compares_readings(section: Mapping[str, Any]) -> bool:
+    """Whether an ``impact:`` section runs more than one QLV reading, so that
+    :data:`QLV_TABLE` compares them."""
+    return len(section["readings"]) > 1
 
 
 def run_file(name: str) -> str:
@@ -122,8 +131,8 @@ def impact_plan(config: Mapping[str, Any], stages: Stages,
     """The impact stage of ``config``: its ``impact`` section and materials, the pellets' speeds
     from the paper's velocity table (data/paper/velocities.csv); its runs are looked up among
     those of ``stages`` (the registry it is added to) and costed by ``meshes``. Its targets
-    are the runs and QLV reading tables, the figures, each pellet's deck and each validation
-    run's field frames (results/fields/<run>.xdmf)."""
+    are the runs table, the QLV reading table (:func:`compares_readings`), the figures, each
+    pellet's deck and each validation run's field frames (results/fields/<run>.xdmf)."""
     section = config["impact"]
     runs = plan(section, config["materials"], load_table("velocities"))
     reading = config["materials"]["cord"]["viscoelastic"]["reading"]
@@ -138,7 +147,8 @@ def impact_plan(config: Mapping[str, Any], stages: Stages,
         mesh_quality=f"results/meshes/quality/{section['mesh']}.csv",
         curves=[os.path.relpath(p) for p in find_files("impact")], stages=stages, meshes=meshes,
         impact_runs={run: {**spec, "mesh": section["mesh"]} for run, spec in runs.items()},
-        targets=("results/tables/impact_runs.csv", "results/tables/qlv_reading.csv",
+        targets=("results/tables/impact_runs.csv",
+                 *([QLV_TABLE] if compares_readings(section) else []),
                  *(f"results/figures/{fig}{ext}" for fig in FIGURES for ext in (".png", ".pdf")),
                  *(f"results/lsdyna/impact_{pellet}.k" for pellet in sorted(decks)),
                  *(f"results/fields/{run}.xdmf" for run in names)),

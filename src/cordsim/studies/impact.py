@@ -72,7 +72,8 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
          reading: str, materials: Mapping[str, Mapping[str, Any]],
          meshes: Mapping[str, Mapping[str, Any]], velocities: pd.DataFrame) -> StudyPlan:
     """The runs of the ``studies:`` config section for each pellet of the validation runs in QLV
-    ``reading`` (``validation``: run name -> spec with its ``mesh``). ``meshes``: the mesh
+    ``reading`` (``validation``: run name -> spec with its ``mesh``), the mesh convergence for
+    the pellets of its ``pellets`` only. ``meshes``: the mesh
     catalogue (name -> parameters, ``pia_thickness_mm`` among them); ``velocities``: the paper's
     table (``cordsim.data.paper.load_table("velocities")``)."""
     base = {spec["pellet"]: (name, spec) for name, spec in validation.items()
@@ -80,6 +81,10 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
     _check("reading", reading, bool(base), f"a reading of the validation runs "
            f"{sorted({s['reading'] for s in validation.values()})}")
     conv = studies["mesh_convergence"]["meshes"]
+    conv_pellets = studies["mesh_convergence"]["pellets"]
+    for pellet in conv_pellets:
+        _check("mesh_convergence.pellets", pellet, pellet in base,
+               f"pellets of impact.pellets: {sorted(base)}")
     # each study's ``impact:`` overrides (an earlier end, subcycling), on all its runs alike
     section = {study: dict(studies[study].get("impact", {})) for study in STUDY_NAMES}
     pia_meshes = studies["pia"]["meshes"]
@@ -114,7 +119,7 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
                      "thickness_mm": meshes[spec["mesh"]]["pia_thickness_mm"]}
 
     for pellet, (_, spec) in sorted(base.items()):
-        for mesh in conv:
+        for mesh in (conv if pellet in conv_pellets else ()):
             add("mesh_convergence", pellet, f"h{meshes[mesh]['element_size_mm']:g}",
                 _variant(spec, mesh=mesh, meshes=meshes, section=section["mesh_convergence"]))
         for level in levels:
