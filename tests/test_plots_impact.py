@@ -130,7 +130,8 @@ def test_fig9_draws_the_mean_phase_durations_of_the_trials_beside_the_model():
 def test_fig9_says_when_a_runs_unloading_end_is_extrapolated():
     runs = {"I_overstress": _run("I", 5e-3, record=0.9)}  # still in contact at the end
     fig = plots.fig9(runs, [], "overstress")
-    assert "pellet I: still in contact at the end of the run" in _texts(fig)
+    assert "pellet I: contact ends (the pellet leaves the cord, or the run stops) before" in \
+        _texts(fig)
     plt.close(fig)
 
 

@@ -15,18 +15,19 @@ COSTS = load_costs(ROOT / "workflow" / "job_costs.csv")
 
 
 @pytest.mark.parametrize("rule, run, expected", [
-    ("impact_run", "III_mesh_h0.2", (4560.0, 1)),
-    ("impact_run", "I_mesh_h0.4", (750.0, 1)),
-    ("impact_run", "I_pia_t0", (60.0, 1)),          # the bare cord, not the 0.13 mm pia
-    ("impact_run", "I_pia_t0.13", (140.0, 1)),
-    ("impact_run", "II_velocity_max", (140.0, 1)),
-    ("impact_run", "II_overstress", (430.0, 1)),
-    ("impact_relax", "impact_h0.2_t0.13_quarter_ffa664f6e833", (310.0, 2)),
-    ("impact_relax", "impact_h0.8_t0.13_quarter_28b43da5bb6f", (176.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r0.5_dt40us", (930.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r5", (460.0, 1)),
-    ("indentation_run", "indentation_h0.8_t0.13_quarter_overstress_r50", (40.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r50", (160.0, 1)),
+    ("impact_run", "III_mesh_h0.2", (2800.0, 1)),
+    ("impact_run", "I_mesh_h0.4", (340.0, 1)),
+    ("impact_run", "I_pia_t0", (45.0, 1)),          # the bare cord, not the 0.13 mm pia
+    ("impact_run", "I_pia_t0.13", (90.0, 1)),
+    ("impact_run", "II_velocity_max", (90.0, 1)),
+    ("impact_run", "II_overstress", (285.0, 1)),
+    ("impact_relax", "impact_h0.2_t0.13_quarter_ffa664f6e833", (345.0, 2)),
+    ("impact_relax", "impact_h0.8_t0.13_quarter_28b43da5bb6f", (55.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r0.5_dt40us", (780.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r5", (290.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r0.5", (540.0, 1)),
+    ("indentation_run", "indentation_h0.8_t0.13_quarter_overstress_r50", (45.0, 1)),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r50", (135.0, 1)),
     ("fig7", "", (SMALL_JOB_S, 1)),
 ])
 def test_each_run_gets_its_rows_cost(rule, run, expected):
@@ -34,15 +35,15 @@ def test_each_run_gets_its_rows_cost(rule, run, expected):
 
 
 def test_summary_is_thread_time_over_cores():
-    """Three 0.2 mm runs (4560 thread-s each), six validation runs (430 s) and 10 small jobs
-    (5 s): 13,680 + 2,580 + 50 = 16,310 thread-s, over 2 cores 8,155 s = 2 h 16 min; a rule
+    """Three 0.2 mm runs (2800 thread-s each), six validation runs (285 s) and 10 small jobs
+    (5 s): 8,400 + 1,710 + 50 = 10,160 thread-s, over 2 cores 5,080 s = 1 h 25 min; a rule
     under a minute of thread time is counted among the short jobs."""
     jobs = ([("impact_run", f"{p}_mesh_h0.2") for p in ("I", "II", "III")]
             + [("impact_run", f"{p}_{r}") for p in ("I", "II", "III")
                for r in ("overstress", "normalized")] + [("fig7", "")] * 10)
     text = summary(jobs, COSTS, 2)
-    assert text.startswith("This run: 19 jobs, about 2 h 16 min with 2 cores")
-    assert "  impact_run: 9 jobs, about 4 h 31 min of thread time" in text
+    assert text.startswith("This run: 19 jobs, about 1 h 25 min with 2 cores")
+    assert "  impact_run: 9 jobs, about 2 h 48 min of thread time" in text
     assert text.endswith("and 10 short jobs of 1 rule")
 
 

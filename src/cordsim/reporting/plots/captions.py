@@ -3,7 +3,7 @@
 One :class:`Caption` per figure stem, in the paper's order (Figs 1-13), then the project's own
 figures. The report (:mod:`cordsim.reporting.report`) lays the figures out in this order with these
 captions. ``paper`` quotes the paper's caption where it prints one; for the figures it prints
-none (Figs 2, 6-13 in the text the project works from) it says what the paper's text says the
+none (Figs 2, 6-10 in the text the project works from) it says what the paper's text says the
 figure shows, and says so.
 """
 
@@ -108,20 +108,20 @@ FIGURES: dict[str, Caption] = {
         "Fig. 11",
         "Pellet trajectories at the minimum, average and maximum velocity of each pellet's "
         "trials (the paper's velocity table), per pellet.",
-        NO_CAPTION + "the velocity sensitivity study, which accounts in part for the "
-        "variability of the measured deformation."),
+        "Spinal cord impact model velocity sensitivity study. Values of minimum, maximum and "
+        "average velocities were calculated from based on initial slope of the experimental "
+        "data (pellet trajectories)."),
     "fig12": Caption(
         "Fig. 12",
         "Cord volume fraction at or above each maximum mean strain rate over the contact, per "
         "pellet; 77.22 /s (the highest rate the material was fitted at) marked.",
-        NO_CAPTION + "the maximum mean strain rate in the cord as a fraction of its volume: "
-        "20.9% on average above 77.22 /s (pellet I 27.4%, II 21.4%, III 14.0%)."),
+        "Volume fraction of the spinal cord that was subjected to maximum mean strain rate."),
     "fig13": Caption(
         "Fig. 13",
         "Pia volume fraction in the impact zone at or above each maximum principal strain over "
         "the contact, per pellet, with the failure strains the paper cites (20%; 28-48%).",
-        NO_CAPTION + "pia strains near the impactor in the reported failure range, which "
-        "supports that the pia may have torn in the experiments."),
+        "Volume fraction of the pia mater that was subjected to maximum principal strain in "
+        "the impact model in the vicinity of the impact."),
     "gap_blind": Caption(
         "Project figure: gap diagnosis",
         "The gap diagnosis's blind suite: how well it recovers hidden causes from virtual "

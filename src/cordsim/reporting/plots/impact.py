@@ -208,8 +208,9 @@ def fig9(runs: Mapping[str, xr.Dataset], curves: Sequence[pd.DataFrame],
              "contact displacement; paper: the model's unloading 60% (5.2 ms) shorter than the "
              "experiment's on average"]
     if extrapolated:
-        notes.append(f"pellet {', '.join(extrapolated)}: still in contact at the end of the run, "
-                     "its unloading end extrapolated along the fitted line")
+        notes.append(f"pellet {', '.join(extrapolated)}: contact ends (the pellet leaves the "
+                     "cord, or the run stops) before the trajectory is back at the contact "
+                     "displacement; the unloading end is where its fitted line reaches it")
     footer(fig, "; ".join(notes))
     return fig
 
