@@ -179,7 +179,10 @@ def fig9(runs: Mapping[str, xr.Dataset], curves: Sequence[pd.DataFrame],
         model = [1e3 * split.durations[p] for p in PHASES]
         bars = ax.bar(np.arange(3) + offset, model, width, color=color,
                       label=f"Pellet {name}, model (ms)")
-        ax.bar_label(bars, [f"{v:.2f}" for v in model], fontsize=6)
+        # on white, so that the paper's unloading lines drawn across the bars do not strike
+        # them out
+        ax.bar_label(bars, [f"{v:.2f}" for v in model], fontsize=6,
+                     bbox=dict(facecolor="white", edgecolor="none", pad=0.3))
         if name in measured:
             avg = average_trials(measured[name])
             mean = [1e3 * avg.durations_mean[p] for p in PHASES]
