@@ -73,9 +73,9 @@ def plan(studies: Mapping[str, Any], validation: Mapping[str, Mapping[str, Any]]
          meshes: Mapping[str, Mapping[str, Any]], velocities: pd.DataFrame) -> StudyPlan:
     """The runs of the ``studies:`` config section for each pellet of the validation runs in QLV
     ``reading`` (``validation``: run name -> spec with its ``mesh``), the mesh convergence for
-    the pellets of its ``pellets`` only. ``meshes``: the mesh
-    catalogue (name -> parameters, ``pia_thickness_mm`` among them); ``velocities``: the paper's
-    table (``cordsim.data.paper.load_table("velocities")``)."""
+    the pellets of its ``pellets`` only. ``meshes``: the mesh catalogue (name -> parameters,
+    ``pia_thickness_mm`` among them); ``velocities``: the paper's table
+    (``cordsim.data.paper.load_table("velocities")``)."""
     base = {spec["pellet"]: (name, spec) for name, spec in validation.items()
             if spec["reading"] == reading}
     _check("reading", reading, bool(base), f"a reading of the validation runs "
