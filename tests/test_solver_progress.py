@@ -48,6 +48,17 @@ def test_log_lines_at_the_interval_with_time_cycles_wall_and_eta(caplog):
     ]
 
 
+def test_an_open_ended_run_shows_its_eta_as_an_upper_bound(caplog):
+    """A run a sensor may end early (``open_end``): the same ETA, to ``end_time``, as ``<=``."""
+    prog = Progress(20e-3, enabled=False, stream=io.StringIO(), label="impact",
+                    log_interval=60.0, open_end=True, clock=FakeClock(10.0))
+    with caplog.at_level(logging.INFO, logger="cordsim"):
+        for n in range(1, 7):
+            prog.update(100 * n, 1e-3 * n)
+    assert _messages(caplog) == [
+        "impact: t = 0.006 / 0.02 s (30.0%), 600 cycles, wall 1m00s, ETA <= 2m20s"]
+
+
 def test_bar_only_when_enabled_and_logging_regardless(caplog):
     """``enabled=False`` (what the workflow's runs pass) draws no bar but still logs;
     ``enabled=True`` redraws the bar in place and ends its line on ``force``."""
@@ -71,18 +82,30 @@ def test_log_interval_from_the_environment(monkeypatch):
         Progress(1.0, stream=io.StringIO())
 
 
-def test_dynamic_run_logs_its_progress(elastic, monkeypatch, caplog):
-    """run_dynamic feeds its Progress every cycle: with one wall second a clock reading and a
-    log line every 10 s, a run of n cycles logs about n / 10 lines labelled 'dynamic'."""
+def _logged_vibration(elastic, monkeypatch, caplog, stop=None):
+    """A free bending vibration run through run_dynamic with one wall second a clock reading
+    and a log line every 10 s: (the engine, the progress lines)."""
     monkeypatch.setattr(dynamics, "Progress",
                         partial(Progress, log_interval=10.0, clock=FakeClock(1.0)))
     mesh = box_mesh((1e-3, 1e-3, 4e-3), (1, 1, 4))
     eng = Engine(mesh, {"box": PartSpec(elastic, "full")}, bulk_q1=0.0, bulk_q2=0.0,
                  bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2))])
-    eng.v[:, 0] = 0.01 * mesh.nodes[:, 2] / 4e-3  # a free bending vibration
+    eng.v[:, 0] = 0.01 * mesh.nodes[:, 2] / 4e-3
     with caplog.at_level(logging.INFO, logger="cordsim"):
         dynamics.run_dynamic(eng, RunSettings(end_time=2e-4, output_interval=5e-5,
-                                              progress=False))
-    lines = _messages(caplog)
+                                              progress=False), stop=stop)
+    return eng, _messages(caplog)
+
+
+def test_dynamic_run_logs_its_progress(elastic, monkeypatch, caplog):
+    """run_dynamic feeds its Progress every cycle: a run of n cycles logs about n / 10 lines
+    labelled 'dynamic', each with a true ETA (no stop condition)."""
+    eng, lines = _logged_vibration(elastic, monkeypatch, caplog)
     assert len(lines) == pytest.approx(eng.cycles / 10, abs=1)
-    assert all(line.startswith("dynamic: t = ") for line in lines)
+    assert all(line.startswith("dynamic: t = ") and "ETA <=" not in line for line in lines)
+
+
+def test_a_dynamic_run_with_a_stop_condition_shows_an_upper_bound(elastic, monkeypatch, caplog):
+    """With a termination sensor the ETA to end_time is an upper bound, and says so."""
+    _, lines = _logged_vibration(elastic, monkeypatch, caplog, stop=lambda row: False)
+    assert lines and all(", ETA <= " in line for line in lines)

@@ -128,7 +128,8 @@ def run_dynamic(eng: Engine, settings: RunSettings, strain_rate_interval: float 
     ``body_velocity``, ``contact_force``, ...); True ends the run there, before ``end_time``
     (a termination sensor)."""
     rec = _Recorder(eng, settings, strain_rate_interval)
-    prog = Progress(settings.end_time, settings.progress, label="dynamic")
+    prog = Progress(settings.end_time, settings.progress, label="dynamic",
+                    open_end=stop is not None)
     c_start = eng.cycles
     while eng.t < settings.end_time * (1.0 - 1e-12):
         if eng.cycles - c_start >= settings.max_cycles:

@@ -48,14 +48,17 @@ def _duration(seconds: float) -> str:
 class Progress:
     """Report ``update(cycle, t)`` against ``end_time`` (simulated seconds). ``enabled`` is the
     terminal bar's switch (``None``: if ``stream``, default stderr, is a terminal); the log
-    lines do not depend on it. ``clock`` (wall seconds) is replaceable for tests."""
+    lines do not depend on it. ``open_end``: the run may stop before ``end_time`` (a termination
+    sensor), so the ETA, which counts to ``end_time``, is shown as an upper bound (``ETA <=``).
+    ``clock`` (wall seconds) is replaceable for tests."""
 
     def __init__(self, end_time: float, enabled: bool | None = None,
                  stream: TextIO | None = None, label: str = "run",
-                 log_interval: float | None = None,
+                 log_interval: float | None = None, open_end: bool = False,
                  clock: Callable[[], float] = time.monotonic) -> None:
         self.stream = sys.stderr if stream is None else stream  # the current one, not import's
         self.end_time, self.label, self.clock = end_time, label, clock
+        self.eta_label = "ETA <=" if open_end else "ETA"
         self.bar = self.stream.isatty() if enabled is None else enabled
         self.log_interval = _log_interval_from_env() if log_interval is None else log_interval
         self.start = self.last_bar = self.last_log = clock()
@@ -81,11 +84,11 @@ class Progress:
             if self.bar:  # clear the bar's line, so a log line on the same terminal starts clean
                 self.stream.write("\r\x1b[K")
                 self.stream.flush()
-            log.info("%s: t = %.4g / %.4g s (%.1f%%), %d cycles, wall %s, ETA %s",
-                     self.label, t, self.end_time, 100 * frac, cycle, wall, eta)
+            log.info("%s: t = %.4g / %.4g s (%.1f%%), %d cycles, wall %s, %s %s",
+                     self.label, t, self.end_time, 100 * frac, cycle, wall, self.eta_label, eta)
         if bar_due:
             self.last_bar = now
             self.stream.write(f"\r\x1b[K{self.label}: cycle {cycle}  t = {t:.4e} s "
-                              f"({100 * frac:5.1f}%)  wall {wall}  ETA {eta}"
+                              f"({100 * frac:5.1f}%)  wall {wall}  {self.eta_label} {eta}"
                               + ("\n" if force else ""))
             self.stream.flush()
