@@ -48,29 +48,6 @@ def test_a_material_value_restamps_every_run_and_an_emulator_option_none(cfg):
     assert shipped.stamps(smooth) == base
 
 
-def test_only_what_a_run_reads_of_the_study_sections_restamps_it(cfg):
-    """The reproduction's QLV readings and speed source, the field output step and the
-    indentation study's rates are read by no library run: none restamps one. The indentation
-    model restamps the indentation runs only; the pellet mass the impact runs only."""
-    base = shipped.stamps(cfg)
-    unread = copy.deepcopy(cfg)
-    unread["impact"]["readings"] = ["normalized"]
-    unread["impact"]["velocity_source"] = "reported"
-    unread["impact"]["field_output_interval_us"] = 123.0
-    unread["indentation"]["readings"] = ["normalized"]
-    unread["indentation"]["rates"] = unread["indentation"]["rates"][:1]
-    assert shipped.stamps(unread) == base
-    for section, key, channel in (("indentation", "model", "indentation"),
-                                  ("impact", "pellet_mass_g", "impact")):
-        other = copy.deepcopy(cfg)
-        if key == "model":
-            other[section]["model"]["preload_N"] *= 1.5
-        else:
-            other[section][key] *= 1.01
-        changed = {r for r in base if shipped.stamps(other)[r] != base[r]}
-        assert changed == {r for r in base if f"__{channel}_" in r}, (section, key)
-
-
 def test_a_mesh_specification_restamps_only_its_runs(cfg):
     base = shipped.stamps(cfg)
     refined = cfg["gap"]["library"]["refinement"]["impact_mesh"]

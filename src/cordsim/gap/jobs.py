@@ -20,22 +20,10 @@ SIMULATION_SOURCES = (*JIT_SOURCES, "scenarios", "analysis", "gap/effects.py", "
                       "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
 
 
-#: ``impact:`` keys no gap-stage run reads: the field output step (they write no frames), the
-#: QLV readings and the speed's source of the reproduction's runs (a library run takes the cord
-#: as ``materials`` gives it, and its speed from its point); a change to one reruns none of them
-_IMPACT_KEYS_UNREAD = ("field_output_interval_us", "readings", "velocity_source")
-
-
 def impact_section(cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``impact`` section as the gap stage's runs read it (:data:`_IMPACT_KEYS_UNREAD`
-    left out)."""
-    return {k: v for k, v in cfg["impact"].items() if k not in _IMPACT_KEYS_UNREAD}
-
-
-def indentation_section(cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``indentation`` section as the gap stage's runs read it: its ``model`` only (their
-    rates, compression range and mesh are the ``gap`` section's)."""
-    return {"model": cfg["indentation"]["model"]}
+    """The ``impact`` section as the gap stage's runs read it: without the field output step
+    (they write no frames, so that value reruns none of them)."""
+    return {k: v for k, v in cfg["impact"].items() if k != "field_output_interval_us"}
 
 
 def materials(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -51,6 +39,6 @@ def job_params(cfg: Mapping[str, Any], run: Mapping[str, Any]) -> dict[str, Any]
     channel = Case.from_key(run["case"]).channel
     return {"case": run["case"], "point": run["point"],
             "impact": impact_section(cfg) if channel == "impact" else None,
-            "indentation": indentation_section(cfg) if channel == "indentation" else None,
+            "indentation": cfg["indentation"] if channel == "indentation" else None,
             "library": run_settings(cfg["gap"]["library"], [channel]),
             "materials": materials(cfg)}

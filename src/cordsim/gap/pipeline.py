@@ -28,7 +28,6 @@ from cordsim.gap import report as gap_report
 from cordsim.gap import shipped, space
 from cordsim.gap.diagnose import diagnose, emulators_from_library
 from cordsim.gap.diagnosis import Diagnosis, DiagnosisSettings
-from cordsim.gap.jobs import impact_section, indentation_section, materials
 from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
@@ -163,6 +162,7 @@ def virtual_experiment(out: str | Path, effects: Mapping[str, Mapping[str, float
     meshes = {"impact": mesh_by_name(cfg, virt["impact_mesh"], mesh_dir)}
     if any(c.channel == "indentation" for c in case_list):
         meshes["indentation"] = mesh_by_name(cfg, virt["indentation_mesh"], mesh_dir)
-    return generate(out, effects, seed, case_list, meshes, materials(cfg), impact_section(cfg),
-                    indentation_section(cfg), library_settings(cfg), nuisance(cfg),
+    mats = {"cord": cfg["materials"]["cord"], "pia": cfg["materials"]["pia"]}
+    return generate(out, effects, seed, case_list, meshes, mats, cfg["impact"],
+                    cfg["indentation"], library_settings(cfg), nuisance(cfg),
                     VirtualSettings.from_config(virt))

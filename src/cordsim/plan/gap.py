@@ -17,7 +17,7 @@ from cordsim.data.experimental import find_files
 from cordsim.gap import shipped
 from cordsim.gap.confirm import ROLES
 from cordsim.gap.fit import model_names
-from cordsim.gap.jobs import impact_section, indentation_section, job_params, materials
+from cordsim.gap.jobs import impact_section, job_params, materials
 from cordsim.gap.library import Case, cases, plan, run_settings
 from cordsim.gap.pipeline import emulator_options
 from cordsim.gap.shipped import sample
@@ -136,7 +136,7 @@ def _confirm_case(config: Mapping[str, Any], case: Case) -> dict[str, Any]:
     gap = config["gap"]
     return {"mesh": mesh_file(gap["library"].get(f"{case.channel}_mesh")),
             "impact": impact_section(config) if case.channel == "impact" else None,
-            "indentation": indentation_section(config) if case.channel == "indentation" else None,
+            "indentation": config["indentation"] if case.channel == "indentation" else None,
             "library": run_settings(gap["library"], [case.channel])}
 
 
@@ -182,7 +182,7 @@ def gap_plan(config: Mapping[str, Any]) -> GapPlan:
         virtual_indentation_mesh=([mesh_file(gap["virtual"]["indentation_mesh"])]
                                   if has_indentation else []),
         virtual_impact=impact_section(config) if gap["cases"]["impact_pellets"] else None,
-        virtual_indentation=indentation_section(config) if has_indentation else None,
+        virtual_indentation=config["indentation"] if has_indentation else None,
         virtual_library=run_settings(gap["library"], channels),
         materials=materials(config),
         blind_report_files=[blind_file("{bcase}", f"report/{f}") for f in REPORT_FILES[1:]],
