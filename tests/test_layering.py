@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "cordsim"
 
 #: bottom to top
 LAYERS = (
-    ("units", "io", "analysis"),
+    ("units", "io", "analysis", "precision"),
     ("materials", "data"),
     ("mesh", "solver"),
     ("scenarios",),

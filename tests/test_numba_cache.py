@@ -38,7 +38,10 @@ def _modules():
 def test_every_part_of_the_key_holds_compiled_code():
     compiled = {path.relative_to(PACKAGE).parts[0] for path, tree in _modules()
                 if _compiled_functions(tree)}
-    assert set(cordsim.JIT_SOURCES) <= compiled
+    # cordsim.precision compiles no function of its own: it rewrites the kernel modules' source
+    # into their float32 twins, so what it does is compiled code all the same
+    assert set(cordsim.JIT_SOURCES) - {"precision.py"} <= compiled
+    assert "precision.py" in cordsim.JIT_SOURCES
 
 
 def test_compiled_code_outside_the_key_calls_only_numba_numpy_math_and_builtins():

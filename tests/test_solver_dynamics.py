@@ -5,23 +5,25 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from cordsim.precision import PRECISIONS
 from cordsim.solver.boxmesh import box_mesh
 from cordsim.solver.dynamics import run_dynamic
 from cordsim.solver.engine import Engine
 from cordsim.solver.model import NodalBC, PartSpec, RunSettings, symmetry
 
 
-def test_dilatational_wave_arrival(elastic):
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_dilatational_wave_arrival(elastic, precision):
     """Uniaxial-strain bar (lateral motion fixed) pulled at one end at v0: behind the front the
     mid-length node moves as u = v0 (t - t_arrival), t_arrival = (L/2) / c with
     c = sqrt((K + 4/3 G)/rho). The arrival is the intercept of a line fitted to u(t) between
     the front's passage and the return of the free-end reflection, so the discrete front's
     ringing averages out. Tension, so bulk viscosity is off. Tolerance 1%: the fitted mean
-    speed of an 80-element chain at Courant number 0.9 (measured 0.3%)."""
+    speed of an 80-element chain at Courant number 0.9 (measured 0.3%), in either precision."""
     L = 40e-3
     mesh = box_mesh((1e-3, 1e-3, L), (1, 1, 80))
     v0 = -0.01
-    eng = Engine(mesh, {"box": PartSpec(elastic, "full")},
+    eng = Engine(mesh, {"box": PartSpec(elastic, "full", precision=precision)},
                  bcs=[NodalBC(np.arange(len(mesh.nodes)), (0, 1)),
                       NodalBC(mesh.node_sets["zmin"], (2,), "velocity", lambda t: v0)])
     p = elastic.params
@@ -38,13 +40,16 @@ def test_dilatational_wave_arrival(elastic):
     assert -intercept / slope == pytest.approx(0.5 * L / c, rel=0.01)
 
 
+@pytest.mark.parametrize("precision", PRECISIONS)
 @pytest.mark.parametrize("formulation", ["full", "reduced"])
-def test_energy_conserved_in_elastic_vibration(elastic, formulation):
+def test_energy_conserved_in_elastic_vibration(elastic, formulation, precision):
     """Cantilever released with a bending velocity field, no bulk viscosity: kinetic + internal
     (+ hourglass) stays within 1% of its initial value over about one period (~10 ms, first
-    bending mode of the 2 x 2 x 10 mm beam: f = 0.56 sqrt(EI / rho A L^4) = 102 Hz)."""
+    bending mode of the 2 x 2 x 10 mm beam: f = 0.56 sqrt(EI / rho A L^4) = 102 Hz), with the
+    element and law arithmetic in either precision."""
     mesh = box_mesh((2e-3, 2e-3, 10e-3), (2, 2, 10))
-    eng = Engine(mesh, {"box": PartSpec(elastic, formulation)}, bulk_q1=0.0, bulk_q2=0.0,
+    eng = Engine(mesh, {"box": PartSpec(elastic, formulation, precision=precision)},
+                 bulk_q1=0.0, bulk_q2=0.0,
                  bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2))])
     eng.v[:, 0] = 0.05 * (mesh.nodes[:, 2] / 10e-3) ** 2
     ds = run_dynamic(eng, RunSettings(end_time=12e-3, output_interval=5e-5))

@@ -1,4 +1,5 @@
-"""Element-level verification: patch test, rigid rotation, inverted element, thread invariance."""
+"""Element-level verification: patch tests, rigid rotation, inverted element, thread invariance
+(the float32 element and law arithmetic of cordsim.precision beside float64)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 from numba import njit
 
+from cordsim.precision import PRECISIONS
 from cordsim.solver import hex8
 from cordsim.solver.boxmesh import box_mesh
 from cordsim.solver.engine import Engine
@@ -45,19 +47,38 @@ def test_patch_linear_field_exact(elastic, formulation):
     assert np.abs(eng.x[inner] - exact).max() < 1e-7 * u_scale
 
 
+@pytest.mark.parametrize("precision", PRECISIONS)
 @pytest.mark.parametrize("formulation", ["full", "reduced"])
-def test_rigid_rotation_gives_no_stress(elastic, formulation):
-    """A 90 degree rotation about an oblique axis: forces and stored energy vanish to round-off
-    (1e-9 of the forces a 1% strain would give, E * 1% * face area)."""
+def test_patch_equilibrium_of_the_exact_linear_field(elastic, formulation, precision):
+    """Every node at u = H X: the interior node, shared by all 8 distorted elements, is in
+    equilibrium. Its force residual, relative to the largest element force, stays within 20 eps /
+    |H| (eps: the working precision's; F is held to eps, so a strain |H| = 3e-3 to eps / |H|
+    relative; measured 4.6 (float64) and 1.9 (float32) of that)."""
+    mesh, inner = distorted_cube()
+    eng = Engine(mesh, {"box": PartSpec(elastic, formulation, precision=precision)})
+    eng.x = mesh.nodes + mesh.nodes @ H.T
+    eng.element_pass(1e-6, 0.0)
+    eps = float(np.finfo(precision).eps)
+    residual = np.abs(eng.f_int[inner]).max() / np.abs(eng.out.force).max()
+    assert residual < 20 * eps / np.abs(H).max()
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("formulation", ["full", "reduced"])
+def test_rigid_rotation_gives_no_stress(elastic, formulation, precision):
+    """A 90 degree rotation about an oblique axis: the forces stay below those of a strain of
+    20 eps (20 eps / 1% of the forces a 1% strain gives, E * 1% * face area; measured 2.3
+    (float64) and 1.5 (float32) eps) and the stored energy vanishes to round-off."""
     mesh, _ = distorted_cube()
-    eng = Engine(mesh, {"box": PartSpec(elastic, formulation)})
+    eng = Engine(mesh, {"box": PartSpec(elastic, formulation, precision=precision)})
     axis = np.array([1.0, 2.0, 2.0]) / 3.0
     K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
     R = np.eye(3) + K + K @ K  # Rodrigues at 90 degrees: sin = 1, 1 - cos = 1
     eng.x = mesh.nodes @ R.T + 0.01
     eng.element_pass(1e-6, 0.0)
     f_ref = 1e6 * 0.01 * (5e-3) ** 2
-    assert np.abs(eng.f_int).max() < 1e-9 * f_ref
+    eps = float(np.finfo(precision).eps)
+    assert np.abs(eng.f_int).max() < 20 * eps / 0.01 * f_ref
     assert np.abs(eng.out.stored).max() < 1e-12 * 1e6 * 1e-6
 
 
@@ -97,15 +118,16 @@ def test_bad_formulation_rejected(elastic):
         PartSpec(elastic, "bogus")
 
 
+@pytest.mark.parametrize("precision", PRECISIONS)
 @pytest.mark.parametrize("formulation", ["full", "reduced"])
-def test_bitwise_identical_for_1_and_2_threads(elastic, formulation):
-    """Same input, same bits: a short dynamic run on 1 and on 2 threads (threads used from 1
-    element per thread, so the 128 elements really are split)."""
+def test_bitwise_identical_for_1_and_2_threads(elastic, formulation, precision):
+    """Same input, same bits, in each precision: a short dynamic run on 1 and on 2 threads
+    (threads used from 1 element per thread, so the 128 elements really are split)."""
     results = []
     for threads in (1, 2):
         numba.set_num_threads(threads)
         mesh = box_mesh((4e-3, 4e-3, 8e-3), (4, 4, 8))
-        eng = Engine(mesh, {"box": PartSpec(elastic, formulation)},
+        eng = Engine(mesh, {"box": PartSpec(elastic, formulation, precision=precision)},
                      bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2)),
                           NodalBC(mesh.node_sets["zmax"], (0,), "velocity", lambda t: 0.5)],
                      min_elements_per_thread=1)

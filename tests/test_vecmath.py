@@ -38,16 +38,25 @@ _LOOPS = {name: _loop(getattr(vm, name))
           for name in ("exp", "expm1", "log", "log1p", "acos", "erf")}
 
 
-@njit
-def _loop_cos_sin(a, c, s):
-    for i in range(a.shape[0]):
-        c[i], s[i] = vm.cos_sin(a[i])
+def _loop_pair(f):
+    """The same for a function of two results (cos_sin)."""
+
+    @njit
+    def loop(a, c, s):
+        for i in range(a.shape[0]):
+            c[i], s[i] = f(a[i])
+
+    return loop
 
 
-def _apply(name, x):
-    x = np.ascontiguousarray(x, dtype=np.float64)
+_loop_cos_sin = _loop_pair(vm.cos_sin)
+
+
+def _apply(name, x, loops=_LOOPS, dtype=np.float64):
+    """``loops[name]`` over ``x`` as a contiguous ``dtype`` array."""
+    x = np.ascontiguousarray(x, dtype=dtype)
     out = np.empty_like(x)
-    _LOOPS[name](x, out)
+    loops[name](x, out)
     return out
 
 
@@ -342,20 +351,23 @@ def test_scalar_call_matches_loop(name, rng):
 
 
 _CACHE_PROBE = (
-    "from cordsim.materials import vecmath as v\n"
-    "f = (v.exp, v.expm1, v.log, v.log1p, v.acos, v.cos_sin, v.erf)\n"
-    "print([g(0.5) for g in f])\n"
+    "import numpy as np\n"
+    "from cordsim.materials import {module} as v\n"
+    "f = [getattr(v, name) for name in v.__all__]\n"
+    "print([g({arg}) for g in f])\n"
     "print(min(sum(g.stats.cache_hits.values()) for g in f))\n"
 )
 
 
-def test_cache_reload_in_fresh_process(tmp_path):
-    """``point`` caches to disk; the bitcast intrinsics must survive a reload: in a private
-    cache directory (the project one is keyed on the package source, which may change between
-    the two runs) the first fresh process compiles and saves, the second loads every function
-    from the cache and gets the same values."""
+@pytest.mark.parametrize("module, arg", [("vecmath", "0.5"), ("vecmath32", "np.float32(0.5)")])
+def test_cache_reload_in_fresh_process(tmp_path, module, arg):
+    """``point`` caches to disk; the bitcast intrinsics (float64 and float32) must survive a
+    reload: in a private cache directory (the project one is keyed on the package source, which
+    may change between the two runs) the first fresh process compiles and saves, the second
+    loads every function from the cache and gets the same values."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    runs = [subprocess.run([sys.executable, "-c", _CACHE_PROBE], capture_output=True, text=True,
+    probe = _CACHE_PROBE.format(module=module, arg=arg)
+    runs = [subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                            env=env, timeout=600, check=True).stdout.split("\n")
             for _ in range(2)]
     assert runs[0][0] == runs[1][0]

@@ -60,10 +60,11 @@ def source_hash(*parts: str) -> str:
     return digest.hexdigest()[:16]
 
 
-#: the package parts holding the compiled (Numba) code and everything it calls: the key of the
-#: on-disk cache and of the workflow's warm-up. ``bench.py``'s one compiled loop calls nothing
+#: the package parts holding the compiled (Numba) code and everything it calls, and the module
+#: that rewrites that code into its float32 twins: the key of the on-disk cache and of the
+#: workflow's warm-up. ``bench.py``'s one compiled loop calls nothing
 #: and Numba checks its own file, so it needs no key (tests/test_numba_cache.py checks both).
-JIT_SOURCES = ("solver", "materials")
+JIT_SOURCES = ("solver", "materials", "precision.py")
 
 
 def _numba_cache_dir() -> Path:

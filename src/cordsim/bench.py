@@ -8,8 +8,10 @@ CPU time, and the law's is the difference. The memory roofline: the element pass
 traffic (:func:`compulsory_bytes`) over the machine's STREAM-triad bandwidth at the same thread
 count (:func:`triad_bandwidth`), the time below which no kernel can move its data.
 
-    python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads
+    python -m cordsim.bench                       # ~50k and ~400k elements, 1 and 2 threads,
+                                                  # float64 and float32 element/law arithmetic
     python -m cordsim.bench --elements 2000 --cycles 20   # quick
+    python -m cordsim.bench --precisions float64  # the double-precision rows only
     python -m cordsim.bench --history-precision float32   # QLV histories stored in float32
 
 Writes a JSON list of records to ``results/bench/solver.json``. The first cycle's time (compile,
@@ -34,10 +36,7 @@ import numpy as np
 from cordsim.io import write_json
 from cordsim.materials import Material
 from cordsim.materials.null import NULL
-
-#: the element and law arithmetic's floating-point type (the solver's only one; each row says it,
-#: so rows of a later single-precision option stay comparable)
-PRECISION = "float64"
+from cordsim.precision import PRECISIONS
 CORD = {"model": "ogden", "mu_Pa": 209.0, "alpha": 7.52, "nu": 0.499, "density_kg_m3": 1040.0,
         "viscoelastic": {"reading": "overstress", "prony": [{"G": 0.033, "beta_per_s": 2.0},
                                    {"G": 0.296, "beta_per_s": 13.0},
@@ -53,7 +52,7 @@ def _commit() -> str:
 
 
 def _engine(n_elements: int, formulation: str, material: Material | None = None,
-            history_precision: str = "float64"):
+            history_precision: str = "float64", precision: str = "float64"):
     from cordsim.materials import build
     from cordsim.solver.boxmesh import box_mesh
     from cordsim.solver.engine import Engine
@@ -63,7 +62,7 @@ def _engine(n_elements: int, formulation: str, material: Material | None = None,
     cord = {**CORD, "viscoelastic": {**CORD["viscoelastic"],
                                       "history_precision": history_precision}}
     material = build(cord) if material is None else material
-    eng = Engine(mesh, {"box": PartSpec(material, formulation)},
+    eng = Engine(mesh, {"box": PartSpec(material, formulation, precision=precision)},
                  bcs=[NodalBC(mesh.node_sets["zmin"], (0, 1, 2)),
                       NodalBC(mesh.node_sets["zmax"], (2,), "velocity", lambda t: -1.0)])
     # start from a 1% axial compression: distinct principal stretches, as in a loaded model
@@ -134,16 +133,18 @@ def _best_of(repeats: int, cycles: int, step) -> tuple[float, float]:
 
 
 def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeats: int,
-            history_precision: str = "float64") -> dict:
-    """One benchmark record (the engine is compressed so the material does real work)."""
+            history_precision: str = "float64", precision: str = "float64") -> dict:
+    """One benchmark record (the engine is compressed so the material does real work), with the
+    element and law arithmetic in ``precision``."""
     numba.set_num_threads(threads)
-    bare = _engine(n_elements, formulation, NULL)
+    bare = _engine(n_elements, formulation, NULL, precision=precision)
     bare.cycle()
     _, kinematics_cpu = _best_of(repeats, cycles,
                                  lambda: bare.element_pass(bare.dt_half, bare.dt_half))
     del bare  # one engine at a time, so that the peak RSS is one model's
     gc.collect()
-    eng = _engine(n_elements, formulation, history_precision=history_precision)
+    eng = _engine(n_elements, formulation, history_precision=history_precision,
+                  precision=precision)
     ne = eng.hexes.shape[0]
     t0 = time.perf_counter()
     eng.cycle()  # first call compiles (or loads) the kernels
@@ -154,7 +155,7 @@ def measure(n_elements: int, formulation: str, threads: int, cycles: int, repeat
                                   lambda: eng.element_pass(eng.dt_half, eng.dt_half))
     whole, whole_cpu = _best_of(repeats, cycles, eng.cycle)
     return {"formulation": formulation, "elements": int(ne), "threads": threads,
-            "precision": PRECISION, "history_precision": history_precision,
+            "precision": precision, "history_precision": history_precision,
             "kernel_ns_per_element_cycle": kernel / ne * 1e9,
             "kernel_cpu_ns_per_element_cycle": kernel_cpu / ne * 1e9,
             "kinematics_cpu_ns_per_element_cycle": kinematics_cpu / ne * 1e9,
@@ -182,10 +183,10 @@ def rooflines(records: list[dict], bandwidth: dict[int, float]) -> None:
 
 def speedups(records: list[dict]) -> None:
     """Add ``speedup_over_1_thread`` (kernel wall time) to each record that has a 1-thread twin."""
-    one = {(r["formulation"], r["elements"]): r["kernel_ns_per_element_cycle"]
+    one = {(r["formulation"], r["elements"], r["precision"]): r["kernel_ns_per_element_cycle"]
            for r in records if r["threads"] == 1}
     for r in records:
-        base = one.get((r["formulation"], r["elements"]))
+        base = one.get((r["formulation"], r["elements"], r["precision"]))
         if base is not None:
             r["speedup_over_1_thread"] = base / r["kernel_ns_per_element_cycle"]
 
@@ -199,24 +200,29 @@ def main(argv: list[str] | None = None) -> int:
                     choices=["full", "reduced"])
     ap.add_argument("--cycles", type=int, default=10, help="cycles per timed run")
     ap.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported")
+    ap.add_argument("--precisions", nargs="+", default=list(PRECISIONS), choices=PRECISIONS,
+                    help="element and law arithmetic (float32: coordinates, velocities and "
+                         "forces stay float64)")
     ap.add_argument("--history-precision", default="float64", choices=["float64", "float32"],
-                    help="storage of the cord's QLV histories")
+                    help="storage of the cord's QLV histories (float64 arithmetic)")
     ap.add_argument("--out", default="results/bench/solver.json")
     args = ap.parse_args(argv)
     for key in ("elements", "threads", "cycles", "repeats"):
         for v in np.atleast_1d(getattr(args, key)):
             if v < 1:
                 raise SystemExit(f"--{key} {v}: allowed >= 1")
-    records = [measure(ne, form, th, args.cycles, args.repeats, args.history_precision)
-               for form in args.formulations for ne in args.elements for th in args.threads]
+    records = [measure(ne, form, th, args.cycles, args.repeats, args.history_precision, prec)
+               for form in args.formulations for ne in args.elements for prec in args.precisions
+               for th in args.threads]
     speedups(records)
     rooflines(records, {th: triad_bandwidth(th) for th in sorted(set(args.threads))})
-    print(f"{'formulation':11s} {'elements':>8s} {'thr':>3s} {'kernel ns':>9s} {'CPU ns':>8s} "
+    print(f"{'formulation':11s} {'elements':>8s} {'prec.':>7s} {'thr':>3s} {'kernel ns':>9s} "
+          f"{'CPU ns':>8s} "
           f"{'kinem. CPU':>10s} {'cycle CPU':>9s} {'cycle/kernel':>12s} {'speed-up':>8s} "
           f"{'B/element':>9s} {'traffic B':>9s} {'triad GB/s':>10s} {'floor ns':>8s} "
           f"{'RSS MB':>7s} {'load':>5s}", file=sys.stderr)
     for r in records:
-        print(f"{r['formulation']:11s} {r['elements']:8d} {r['threads']:3d} "
+        print(f"{r['formulation']:11s} {r['elements']:8d} {r['precision']:>7s} {r['threads']:3d} "
               f"{r['kernel_ns_per_element_cycle']:9.0f} "
               f"{r['kernel_cpu_ns_per_element_cycle']:8.0f} "
               f"{r['kinematics_cpu_ns_per_element_cycle']:10.0f} "

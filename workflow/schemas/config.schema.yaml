@@ -20,6 +20,7 @@ $defs:
       compression_reference: {enum: [nominal, relaxed]}
       rate_measure: {enum: [loading_mean, sampled_max]}
       subcycle: {type: integer, minimum: 1, maximum: 64}
+      precision: {enum: [float64, float32]}
   prony_term:
     type: object
     additionalProperties: false
@@ -246,6 +247,7 @@ properties:
       end_at: {enum: [end_time, max_deformation, separation]}
       compression_reference: {enum: [nominal, relaxed]}
       rate_measure: {enum: [loading_mean, sampled_max]}
+      precision: {enum: [float64, float32]}  # element and law arithmetic (absent: float64)
   figures:
     type: object
     additionalProperties: false

@@ -14,14 +14,17 @@ study's effect sub-mappings (``damage``, ``failure``, ``drainage``) in the effec
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 from typing import Any, NamedTuple
+
+import numpy as np
 
 from cordsim.materials import linear_elastic, ogden, variant, viscoelastic
 from cordsim.materials.moduli import dilatational_wave_speed
 from cordsim.materials.params import (CHOICES, LAWS, PARAMETERS, Param, register_law, validate,
                                       validate_variants)
+from cordsim.precision import single_params, twin
 
 # the package's laws: a new law is its module and one line here
 register_law(ogden.LAW)
@@ -77,5 +80,23 @@ def build(spec: Mapping[str, Any], key: str = "materials.<part>") -> Material:
                     None if visco is None else visco.reading, new_state)
 
 
+def single_precision(material: Material) -> Material:
+    """The float32 form of ``material`` (:mod:`cordsim.precision`): parameters in float32, the
+    kernel of its law module's twin, state arrays in float32. The gap study's effect variants
+    run in float64 only (the damage law's erf has no float32 twin)."""
+    if isinstance(material.params, variant.VariantParams):
+        raise ValueError(f"precision = 'float32': material {material.name!r} carries effect "
+                         "variants, which run in float64 only; allowed: float64")
+    new_state = material.new_state
+
+    def single_state(n_points: int) -> NamedTuple:
+        state = new_state(n_points)
+        return type(state)(*(a.astype(np.float32) for a in state))
+
+    return replace(material, params=single_params(material.params),
+                   kernel=twin(material.kernel.py_func.__module__).kernel,
+                   _new_state=single_state)
+
+
 __all__ = ["CHOICES", "LAWS", "PARAMETERS", "Material", "NoState", "Param", "build",
-           "register_law"]
+           "register_law", "single_precision"]

@@ -24,116 +24,15 @@ import math
 from decimal import Decimal, localcontext
 from fractions import Fraction
 
-import numpy as np
-from llvmlite import ir
-from numba import types
-from numba.extending import intrinsic, overload
-
-from cordsim.materials.jit import POINT_OPTIONS, point
+from cordsim.materials import series
+from cordsim.materials.floatbits import as_float64, as_int
+from cordsim.materials.jit import point
 
 __all__ = ["exp", "expm1", "log", "log1p", "acos", "cos_sin", "erf"]
 
 
 # --------------------------------------------------------------------------------------------
-# bit reinterpretation (no conversion instructions: a register move, or nothing, once vectorised)
-
-
-@intrinsic
-def _f2i(typingctx, x):
-    """The int64 whose bits are those of the float64 ``x``."""
-    sig = types.int64(types.float64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-
-    return sig, codegen
-
-
-@intrinsic
-def _i2f(typingctx, i):
-    """The float64 whose bits are those of the int64 ``i``."""
-    sig = types.float64(types.int64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return sig, codegen
-
-
-# --------------------------------------------------------------------------------------------
-# constants, derived once at import in exact rational arithmetic
-
-
-def _ln2() -> Fraction:
-    """ln 2 = 2 atanh(1/3), to about 1e-60."""
-    return 2 * sum(Fraction(1, (2 * k + 1) * 3 ** (2 * k + 1)) for k in range(64))
-
-
-def _atan_inv(n: int) -> Fraction:
-    return sum(Fraction((-1) ** k, (2 * k + 1) * n ** (2 * k + 1)) for k in range(48))
-
-
-def _pi() -> Fraction:
-    """pi by Machin's formula, to about 1e-60."""
-    return 16 * _atan_inv(5) - 4 * _atan_inv(239)
-
-
-def _split(v: Fraction, bits: int) -> tuple[float, float]:
-    """(hi, lo): hi is ``v`` rounded to ``bits`` significant bits, so that hi * n is exact
-    for |n| < 2**(53 - bits); lo = v - hi rounded to float64."""
-    e = math.frexp(float(v))[1]
-    hi = Fraction(round(v * 2 ** (bits - e)), 2 ** (bits - e))
-    return float(hi), float(v - hi)
-
-
-def _bits(v: float) -> int:
-    return int(np.array(v, dtype=np.float64).view(np.int64))
-
-
-def _polymul(p: list, q: list) -> list:
-    out = [Fraction(0)] * (len(p) + len(q) - 1)
-    for i, a in enumerate(p):
-        for j, b in enumerate(q):
-            out[i + j] += a * b
-    return out
-
-
-def _compose_linear(c: list, a0: Fraction, a1: Fraction) -> list:
-    """Coefficients of p(a0 + a1 u), given those of p."""
-    out = [Fraction(0)]
-    for ck in reversed(c):
-        out = _polymul(out, [a0, a1])
-        out[0] += ck
-    return out
-
-
-def _economise(c: list, lo: float, hi: float, deg: int) -> tuple[float, ...]:
-    """Chebyshev economisation, exact in rationals: expand the polynomial with coefficients
-    ``c`` (a Taylor series taken well past the needed degree) in Chebyshev polynomials on
-    [lo, hi], drop the terms above ``deg`` (a near-minimax approximation whose extra error is
-    at most the sum of the dropped coefficients) and return the monomial coefficients,
-    rounded to float64, lowest first."""
-    lo_, hi_ = Fraction(lo), Fraction(hi)
-    mid, half = (lo_ + hi_) / 2, (hi_ - lo_) / 2
-    pu = _compose_linear(c, mid, half)
-    n = len(pu) - 1
-    cheb_t = [[Fraction(1)], [Fraction(0), Fraction(1)]]
-    for k in range(2, n + 1):
-        t = [Fraction(0)] + [2 * v for v in cheb_t[k - 1]]
-        for i, v in enumerate(cheb_t[k - 2]):
-            t[i] -= v
-        cheb_t.append(t)
-    cheb = [Fraction(0)] * (n + 1)
-    rem = list(pu)
-    for k in range(n, -1, -1):
-        cheb[k] = rem[k] / cheb_t[k][k]
-        for i, v in enumerate(cheb_t[k]):
-            rem[i] -= cheb[k] * v
-    q = [Fraction(0)] * (deg + 1)
-    for k in range(deg + 1):
-        for i, v in enumerate(cheb_t[k]):
-            q[i] += cheb[k] * v
-    return tuple(float(v) for v in _compose_linear(q, -mid / half, 1 / half))
+# constants, derived once at import in exact rational arithmetic (cordsim.materials.series)
 
 
 def _chebyshev_fit(f, lo: Fraction, hi: Fraction, deg: int) -> tuple[float, ...]:
@@ -184,9 +83,10 @@ def _erf_decimal(x: Decimal) -> Decimal:
     return 2 * total / pi.sqrt()
 
 
-_LN2 = _ln2()
-_PI = _pi()
+_LN2 = series.LN2
+_PI = series.PI
 _fact = math.factorial
+_split, _bits, _economise, _poly = series.split, series.bits, series.economise, series.poly
 
 #: 1.5 * 2**52: x + SHIFT rounds x to an integer held in the low mantissa bits
 _SHIFT = 6755399441055744.0
@@ -212,18 +112,15 @@ _PI_LO = 2.0 * _PIO2_LO
 _SQRTH_OFFSET = _bits(1.0) - _bits(math.sqrt(0.5))
 
 # expm1(r) = r + r^2 Q(r), |r| <= ln2/2 (+ rounding); degree 10: |dQ| < 2e-18
-_EXPM1_Q = _economise([Fraction(1, _fact(k)) for k in range(2, 22)], -0.35, 0.35, 10)
+_EXPM1_Q = _economise(series.EXPM1_Q, -0.35, 0.35, 10)
 # log(1+f) = 2 atanh(s) = 2s + s z R(z), s = f/(2+f), z = s^2 <= 0.02944; degree 6: |dR| < 4e-16
 # (weighted by z: < 1e-17 absolute in the 2 atanh(s)/s - 2 term)
-_LOG_R = _economise([Fraction(2, 2 * j + 1) for j in range(1, 22)], 0.0, 0.02944 * (1 + 1e-6), 6)
+_LOG_R = _economise(series.ATANH_R, 0.0, 0.02944 * (1 + 1e-6), 6)
 # asin(s) = s + s z P(z), z = s^2 <= 1/4; degree 12: |dP| < 1.5e-17
-_ASIN_P = _economise(
-    [Fraction(_fact(2 * n), 4**n * _fact(n) ** 2 * (2 * n + 1)) for n in range(1, 38)],
-    0.0, 0.25, 12,
-)
+_ASIN_P = _economise(series.ASIN_P, 0.0, 0.25, 12)
 # sin r = r + r z S(z), cos r = 1 - z/2 + z^2 C(z), z = r^2 <= (pi/4)^2 (+ rounding); degree 5
-_SIN_S = _economise([Fraction((-1) ** k, _fact(2 * k + 1)) for k in range(1, 14)], 0.0, 0.6169, 5)
-_COS_C = _economise([Fraction((-1) ** k, _fact(2 * k)) for k in range(2, 15)], 0.0, 0.6169, 5)
+_SIN_S = _economise(series.SIN_S, 0.0, 0.6169, 5)
+_COS_C = _economise(series.COS_C, 0.0, 0.6169, 5)
 # erf(x) = x P(x^2) for |x| < 1: P on z = x^2 in [0, 1], degree 12 (|dP| < 1e-19)
 _ERF_SMALL = _economise([_TWO_OVER_SQRT_PI * Fraction((-1) ** n, _fact(n) * (2 * n + 1))
                          for n in range(30)], 0.0, 1.0, 12)
@@ -253,7 +150,7 @@ def _reduce_ln2(x):
     clamped to a few thousand). n comes from the shifter trick, no float-to-int conversion."""
     kd = x * _INVLN2 + _SHIFT
     n = kd - _SHIFT
-    ni = _f2i(kd) - _SHIFT_BITS
+    ni = as_int(kd) - _SHIFT_BITS
     r = (x - n * _LN2_HI) - n * _LN2_LO
     return ni, r
 
@@ -261,16 +158,16 @@ def _reduce_ln2(x):
 @point
 def _pow2(n):
     """2.0**n for integer n in [-1022, 1023]."""
-    return _i2f((n + 1023) << 52)
+    return as_float64((n + 1023) << 52)
 
 
 @point
 def _split_sqrt2(x):
     """(k, m) with x = 2**k m, m in [sqrt(1/2), sqrt(2)), for positive normal x; k as float."""
-    ix = _f2i(x)
+    ix = as_int(x)
     e = ((ix + _SQRTH_OFFSET) >> 52) & 0x7FF
-    m = _i2f(ix - ((e - 1023) << 52))
-    k = (_i2f(e + _TWO52_BITS) - _TWO52) - 1023.0
+    m = as_float64(ix - ((e - 1023) << 52))
+    k = (as_float64(e + _TWO52_BITS) - _TWO52) - 1023.0
     return k, m
 
 
@@ -285,25 +182,6 @@ def _log_kernel(f, k, c):
     rr = z * _poly(_LOG_R, (z, z2, z2 * z2))
     hfsq = 0.5 * f * f
     return k * _LN2_HI + (f - (hfsq - (s * (hfsq + rr) + (k * _LN2_LO + c))))
-
-
-def _poly(c, pw):
-    """c[0] + c[1] u + c[2] u^2 + ... for a tuple ``c`` of constants, by Estrin's scheme, given
-    pw = (u, u^2, u^4, ...). For jitted code: it is resolved while compiling into straight-line
-    code (a vectorised caller's loop stays vectorised) whose dependency chain is about
-    2 log2(len(c)) deep instead of Horner's len(c). exp/expm1, log and acos use it: the laws'
-    vector loops are bound by their dependency chains (docs/performance.md, item 14)."""
-    raise TypeError("_poly is resolved while compiling")
-
-
-@overload(_poly, jit_options=POINT_OPTIONS)
-def _poly_impl(c, pw):
-    n = len(c)
-    if n == 1:
-        return lambda c, pw: c[0]
-    k = (n - 1).bit_length() - 1  # split at m = 2**k: m < n <= 2 m
-    m = 1 << k
-    return lambda c, pw: _poly(c[:m], pw) + pw[k] * _poly(c[m:], pw)
 
 
 # --------------------------------------------------------------------------------------------
@@ -417,7 +295,7 @@ def cos_sin(x):
     sin(-0.0) = -0.0, inf or NaN gives NaN."""
     kd = x * _TWO_OVER_PI + _SHIFT
     n = kd - _SHIFT
-    q = _f2i(kd) & 3
+    q = as_int(kd) & 3
     r = (x - n * _PIO2_HI_CW) - n * _PIO2_LO_CW
     z = r * r
     cs_ = _SIN_S

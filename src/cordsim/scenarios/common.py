@@ -41,14 +41,16 @@ def _symmetry(mesh) -> str:
 
 
 def build_parts(mesh, materials: Mapping[str, Mapping[str, Any]], formulation: str = "full",
-                hourglass_coefficient: float = 0.1) -> dict[str, PartSpec]:
-    """Part name -> PartSpec for every part of ``mesh``; ``materials[part]`` is the config spec."""
+                hourglass_coefficient: float = 0.1, precision: str = "float64"
+                ) -> dict[str, PartSpec]:
+    """Part name -> PartSpec for every part of ``mesh``; ``materials[part]`` is the config spec;
+    every part in the working ``precision``."""
     missing = [p for p in mesh.part_names if p not in materials]
     if missing:
         raise ValueError(f"materials has no entry for mesh part(s) {missing}; "
                          f"given: {sorted(materials)}")
-    return {p: PartSpec(build(materials[p], f"materials.{p}"), formulation, hourglass_coefficient)
-            for p in mesh.part_names}
+    return {p: PartSpec(build(materials[p], f"materials.{p}"), formulation, hourglass_coefficient,
+                        precision) for p in mesh.part_names}
 
 
 def symmetry_bcs(mesh) -> list[NodalBC]:

@@ -74,7 +74,8 @@ def prestretched_engine(mesh, materials: Mapping[str, Mapping[str, Any]],
     bcs += symmetry_bcs(mesh)
     pinned = (1,) if "symmetry_x" in sets else (0, 1)
     bcs.append(NodalBC(np.array([axis_end_node(mesh)]), pinned))
-    eng = Engine(mesh, build_parts(mesh, materials, settings.formulation), bcs=bcs,
+    eng = Engine(mesh, build_parts(mesh, materials, settings.formulation,
+                                   precision=settings.precision), bcs=bcs,
                  max_dt=settings.max_dt, subcycle=settings.subcycle)
     if settings.prestretch == 0.0:  # stress-free reference: nothing to relax
         return eng, RelaxResult(0, 0.0, 0.0)

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from cordsim.precision import PRECISIONS
 from cordsim.units import si_mapping, split_unit
 
 #: the paper's pellets and their face areas, m^2
@@ -94,7 +95,9 @@ class ImpactSettings:
     frames are taken at field times), 0 for none; ``support_compliance``: 0 for the rigid
     support, else the support's mount compliance (m/N, of the whole specimen's support) with
     relaxation time ``support_relaxation`` (a Kelvin-Voigt mount,
-    :class:`cordsim.solver.rigid.MountedBody`: the gap study's ``compliant_support``)."""
+    :class:`cordsim.solver.rigid.MountedBody`: the gap study's ``compliant_support``);
+    ``precision``: of the element and law arithmetic of every part (:mod:`cordsim.precision`;
+    nodal state and time integration stay float64)."""
 
     prestretch: float = 0.08
     friction: float = 0.1
@@ -120,6 +123,7 @@ class ImpactSettings:
     field_output_interval: float = 500e-6
     support_compliance: float = 0.0
     support_relaxation: float = 1e-3
+    precision: str = "float64"
 
     def __post_init__(self) -> None:
         check("prestretch", self.prestretch, 0 <= self.prestretch < 0.5, "[0, 0.5)")
@@ -171,6 +175,7 @@ class ImpactSettings:
               0 <= self.support_compliance < 1e-3, "[0, 1) mm/N")
         check("support_relaxation_ms", self.support_relaxation * 1e3,
               0 < self.support_relaxation <= 0.1, "(0, 100] ms")
+        check("precision", self.precision, self.precision in PRECISIONS, ", ".join(PRECISIONS))
 
 
 #: config keys of the ``impact:`` section that are not ImpactSettings fields (the workflow's)
@@ -224,7 +229,9 @@ def pellet_velocities(section: Mapping[str, Any], velocities: pd.DataFrame) -> d
     return {name: float(average[name]) for name in names}
 
 
-#: ImpactSettings fields the relaxed pre-stretched state depends on (the others act after it)
+#: ImpactSettings fields the relaxed pre-stretched state depends on (the others act after it;
+#: ``precision`` is not one: the workflow relaxes in float64, and a float32 run starts from those
+#: positions, its pre-stretch equilibrium within ``relax_tolerance`` alike)
 RELAX_FIELDS = ("prestretch", "relax_tolerance", "relax_max_cycles", "formulation", "max_dt")
 
 

@@ -15,15 +15,20 @@ xy, yz, zx.
 from __future__ import annotations
 
 import copy
+import sys
 
 import numpy as np
 from numba import njit
 
 from cordsim.materials.dispatch import N_OUT, cacheable, update_block
+from cordsim.precision import in_precision
 from cordsim.solver import full_block as fb
 from cordsim.solver import reduced_block as rb
 from cordsim.solver.elements import Geometry, NodalState, PartSlice, StepControls
 from cordsim.solver.hex8 import GAUSS_XI
+
+#: the working precision of the block arrays (as :data:`cordsim.solver.elements.REAL`)
+REAL = np.float64
 
 
 @njit(nogil=True, cache=True)
@@ -33,14 +38,14 @@ def full_stress(part, geometry, nodes, step, force, sigma):
     last cycle's (it enters only the work term, which is discarded). Arguments and blocks as
     :func:`cordsim.solver.elements.full_cycle`."""
     params, state, _, elems, first, last = part
-    gauss_xi, dt_mat = geometry.gauss_xi, step.dt_mat
+    gauss_xi, dt_mat = geometry.gauss_xi, REAL(step.dt_mat)
     nb_max = fb.S
-    nodal = np.empty(fb.NODAL_ROWS * nb_max)
-    modal = np.empty(fb.NODAL_ROWS * nb_max)
-    w = np.empty(fb.N_ROWS * nb_max)
-    F_flat = np.empty(9 * 8 * nb_max)
+    nodal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    modal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    w = np.empty(fb.N_ROWS * nb_max, REAL)
+    F_flat = np.empty(9 * 8 * nb_max, REAL)
     Fs = F_flat.reshape((3, 3, 8 * nb_max))
-    res = np.empty((N_OUT, 8 * nb_max))
+    res = np.empty((N_OUT, 8 * nb_max), REAL)
     i0 = first
     while i0 < last:
         lane0 = i0 % nb_max
@@ -48,7 +53,8 @@ def full_stress(part, geometry, nodes, step, force, sigma):
         fb.gather(geometry, nodes, step, elems, i0, nb, force, nodal, w)
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
-            fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
+            fb.gauss_point(modal, g, REAL(gauss_xi[g, 0]), REAL(gauss_xi[g, 1]),
+                           REAL(gauss_xi[g, 2]), nb, w)
         fb.element_sums(nb, w)
         fb.f_bar(w, nb, F_flat)
         point0 = 8 * (i0 - lane0)
@@ -73,12 +79,12 @@ def reduced_stress(part, geometry, nodes, step, force, sigma):
     """Cauchy stress of the ``reduced`` elements of the slice ``part`` (their one point) into
     ``sigma``; arguments as :func:`full_stress`."""
     params, state, _, elems, first, last = part
-    dt_mat = step.dt_mat
+    dt_mat = REAL(step.dt_mat)
     nb_max = fb.S
-    nodal = np.empty(fb.NODAL_ROWS * nb_max)
-    w = np.empty(rb.N_ROWS * nb_max)
-    Fs = np.empty((3, 3, nb_max))
-    res = np.empty((N_OUT, nb_max))
+    nodal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    w = np.empty(rb.N_ROWS * nb_max, REAL)
+    Fs = np.empty((3, 3, nb_max), REAL)
+    res = np.empty((N_OUT, nb_max), REAL)
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
         fb.gather(geometry, nodes, step, elems, i0, nb, force, nodal, w)
@@ -105,13 +111,11 @@ def element_stress(eng) -> np.ndarray:
     geometry = Geometry(eng.hexes, eng.X, eng.B, eng.V0, eng.gamma, eng.hg_stiffness, GAUSS_XI)
     nodes = NodalState(eng.x, eng.v)
     for p in eng.parts:
-        m = p.spec.material
+        m = p.material
         state = copy.deepcopy(p.state)
-        cached = cacheable(m.params)
-        if p.spec.formulation == "full":
-            kernel = full_stress if cached else full_stress_uncached
-        else:
-            kernel = reduced_stress if cached else reduced_stress_uncached
+        suffix = "" if cacheable(m.params) else "_uncached"
+        kernel = getattr(in_precision(sys.modules[__name__], p.spec.precision),
+                         f"{p.spec.formulation}_stress{suffix}")
         for first, last, dt_mat in ((0, p.n_fast, eng.dt_half),
                                     (p.n_fast, p.elems.size, since_macro)):
             if last > first:

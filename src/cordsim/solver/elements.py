@@ -40,6 +40,11 @@ from cordsim.solver import reduced_block as rb
 #: status codes written per element
 OK, INVERTED, NOT_FINITE = 0, 1, 2
 
+#: the working precision of the block arrays and of the law's arguments (np.float32 in the
+#: twin of :mod:`cordsim.precision`); the element arrays, the nodal state and the steps stay
+#: float64, and the kernels convert at the block's edges
+REAL = np.float64
+
 
 class ElementArrays(NamedTuple):
     """Per-element outputs of one cycle (and running accumulators), global element index."""
@@ -176,15 +181,17 @@ def full_cycle(part, geometry, nodes, step, out):
     """
     params, state, ctl, elems, first, last = part
     gauss_xi = geometry.gauss_xi
-    dt_mat, dt_prev = step.dt_mat, step.dt_prev
+    dt_mat, dt_prev = REAL(step.dt_mat), step.dt_prev
+    density, q1, q2 = REAL(ctl.density), REAL(ctl.q1), REAL(ctl.q2)
     nb_max = fb.S
-    nodal = np.empty(fb.NODAL_ROWS * nb_max)
-    modal = np.empty(fb.NODAL_ROWS * nb_max)
-    w = np.empty(fb.N_ROWS * nb_max)
-    fn = np.empty(24 * nb_max)
-    F_flat = np.empty(9 * 8 * nb_max)  # f_bar writes it flat, the law reads it as (3, 3, points)
+    nodal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    modal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    w = np.empty(fb.N_ROWS * nb_max, REAL)
+    fn = np.empty(24 * nb_max, REAL)
+    # f_bar writes it flat, the law reads it as (3, 3, points)
+    F_flat = np.empty(9 * 8 * nb_max, REAL)
     Fs = F_flat.reshape((3, 3, 8 * nb_max))
-    res = np.empty((N_OUT, 8 * nb_max))
+    res = np.empty((N_OUT, 8 * nb_max), REAL)
     i0 = first
     while i0 < last:  # blocks of the part's aligned runs of S slots (fb.point_index)
         lane0 = i0 % nb_max
@@ -192,7 +199,8 @@ def full_cycle(part, geometry, nodes, step, out):
         fb.gather(geometry, nodes, step, elems, i0, nb, out.force, nodal, w)
         fb.to_modes(nodal, nb, modal)
         for g in range(8):
-            fb.gauss_point(modal, g, gauss_xi[g, 0], gauss_xi[g, 1], gauss_xi[g, 2], nb, w)
+            fb.gauss_point(modal, g, REAL(gauss_xi[g, 0]), REAL(gauss_xi[g, 1]),
+                           REAL(gauss_xi[g, 2]), nb, w)
         fb.element_sums(nb, w)
         fb.f_bar(w, nb, F_flat)
         point0 = 8 * (i0 - lane0)
@@ -202,7 +210,7 @@ def full_cycle(part, geometry, nodes, step, out):
             for g in range(8):
                 update_block(params, state, point0 + g * nb_max + lane0, nb, Fs, g * nb_max,
                              dt_mat, res)
-        fb.element_response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w)
+        fb.element_response(res, nodal, nb, density, q1, q2, w)
         fb.nodal_forces(res, nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]
@@ -225,13 +233,14 @@ def reduced_cycle(part, geometry, nodes, step, out):
     and the tail shared with :func:`full_cycle`. Arguments as :func:`full_cycle`.
     """
     params, state, ctl, elems, first, last = part
-    dt_mat, dt_prev = step.dt_mat, step.dt_prev
+    dt_mat, dt_prev = REAL(step.dt_mat), step.dt_prev
+    density, q1, q2 = REAL(ctl.density), REAL(ctl.q1), REAL(ctl.q2)
     nb_max = fb.S
-    nodal = np.empty(fb.NODAL_ROWS * nb_max)
-    w = np.empty(rb.N_ROWS * nb_max)
-    fn = np.empty(24 * nb_max)
-    Fs = np.empty((3, 3, nb_max))
-    res = np.empty((N_OUT, nb_max))
+    nodal = np.empty(fb.NODAL_ROWS * nb_max, REAL)
+    w = np.empty(rb.N_ROWS * nb_max, REAL)
+    fn = np.empty(24 * nb_max, REAL)
+    Fs = np.empty((3, 3, nb_max), REAL)
+    res = np.empty((N_OUT, nb_max), REAL)
     for i0 in range(first, last, nb_max):
         nb = min(nb_max, last - i0)
         fb.gather(geometry, nodes, step, elems, i0, nb, out.force, nodal, w)
@@ -239,7 +248,7 @@ def reduced_cycle(part, geometry, nodes, step, out):
         rb.kinematics(nodal, nb, w, Fs)
         update_block(params, state, i0, nb, Fs, 0, dt_mat, res)
         rb.hourglass(nodal, nb, w)
-        rb.response(res, nodal, nb, ctl.density, ctl.q1, ctl.q2, w, Fs)
+        rb.response(res, nodal, nb, density, q1, q2, w, Fs)
         rb.nodal_forces(nb, w, fn)
         for k in range(nb):
             ge = elems[i0 + k]

@@ -27,10 +27,11 @@ import numpy as np
 from cordsim.materials.dispatch import cacheable, register
 from cordsim.solver import hex8
 from cordsim.solver.assembly import gather, node_element_map
+from cordsim.materials import single_precision
+from cordsim.precision import in_precision
+from cordsim.solver import elements
 from cordsim.solver.elements import (INVERTED, ElementControls, Geometry, NodalState,
-                                     PartSlice, StepControls, full_cycle, full_cycle_uncached,
-                                     new_element_arrays, reduced_cycle, reduced_cycle_uncached,
-                                     state_points)
+                                     PartSlice, StepControls, new_element_arrays, state_points)
 from cordsim.solver.errors import SimulationError
 from cordsim.solver.full_block import S as BLOCK
 from cordsim.solver.leapfrog import finish_nodes, kick_velocities, n_chunks
@@ -58,6 +59,8 @@ class PartData:
 
     name: str
     spec: PartSpec
+    #: the spec's material in the part's working precision (its float32 form, or itself)
+    material: object
     elems: np.ndarray
     state: object
     controls: ElementControls
@@ -127,12 +130,14 @@ class Engine:
         self.parts: list[PartData] = []
         for p_idx, name in enumerate(self.part_names):
             spec = parts[name]
-            register(spec.material.params, spec.material.kernel)  # element kernels dispatch on it
+            material = (spec.material if spec.precision == "float64"
+                        else single_precision(spec.material))
+            register(material.params, material.kernel)  # element kernels dispatch on it
             elems = np.flatnonzero(self.part_of == p_idx).astype(np.int64)
             n_points = state_points(spec.formulation, elems.size)
             ctl = ElementControls(float(spec.material.density), bulk_q1, bulk_q2)
-            self.parts.append(PartData(name, spec, elems, spec.material.new_state(n_points), ctl,
-                                       elems.size))
+            self.parts.append(PartData(name, spec, material, elems, material.new_state(n_points),
+                                       ctl, elems.size))
             self.density[elems] = spec.material.density
             if spec.formulation == "reduced":
                 G = shear_modulus(spec.material)
@@ -217,12 +222,10 @@ class Engine:
 
     def _part_slice(self, p: PartData, first: int, last: int, dt_mat: float,
                     dt_prev: float) -> None:
-        m = p.spec.material
-        cached = cacheable(m.params)
-        if p.spec.formulation == "full":
-            kernel = full_cycle if cached else full_cycle_uncached
-        else:
-            kernel = reduced_cycle if cached else reduced_cycle_uncached
+        m = p.material
+        suffix = "" if cacheable(m.params) else "_uncached"
+        kernel = getattr(in_precision(elements, p.spec.precision),
+                         f"{p.spec.formulation}_cycle{suffix}")
         kernel(PartSlice(m.params, p.state, p.controls, p.elems, first, last),
                Geometry(self.hexes, self.X, self.B, self.V0, self.gamma, self.hg_stiffness,
                         hex8.GAUSS_XI),

@@ -44,6 +44,13 @@ from cordsim.solver.hex8 import FACES, GAUSS_XI, MODES
 #: the fastest of 16 / 32 / 64 / 128 elements, docs/performance.md)
 S = 64
 
+#: the working precision of the block arrays; the float32 twin (:mod:`cordsim.precision`) has
+#: np.float32, and gathers the coordinates relative to each element's first node, so that
+#: float32 holds their differences (which alone the gradients, volumes and lengths read) to 7
+#: digits rather than their distance from the origin
+REAL = np.float64
+RELATIVE = REAL is not np.float64
+
 #: rows of Gauss point g (from N_PT g): (dx/dxi)^-1 (9, row-major), J = det F, the reference
 #: weight det(dX/dxi), F (9, row-major), L det(dx/dxi) (9, row-major), det(dx/dxi)
 PT_JXINV, PT_J, PT_W, PT_F, PT_LDV, PT_DV = 0, 9, 10, 11, 20, 29
@@ -104,7 +111,8 @@ def gather(geometry, nodes, step, elems, i0, nb, force, nodal, w):
     """Nodal X, x, v of elements ``elems[i0 : i0 + nb]`` into ``nodal``, and the old work term
     f^n . v dt (``force``: f^n by element) and the mass-scaling factor into ``w`` (the
     vectorised stages read only block arrays: an indirect read would leave LLVM unable to bound
-    their accesses). ``geometry``, ``nodes``, ``step``: :class:`cordsim.solver.elements.Geometry`,
+    their accesses); coordinates relative to the element's first node where :data:`RELATIVE`.
+    ``geometry``, ``nodes``, ``step``: :class:`cordsim.solver.elements.Geometry`,
     :class:`~cordsim.solver.elements.NodalState`, :class:`~cordsim.solver.elements.StepControls`.
     """
     hexes, X = geometry.hexes, geometry.X
@@ -114,11 +122,12 @@ def gather(geometry, nodes, step, elems, i0, nb, force, nodal, w):
         ge = elems[i0 + k]
         w[ix(EL_MASS_SCALE, k)] = mass_scale[ge]
         dot = 0.0
+        n0 = hexes[ge, 0]
         for a in range(8):
             nd = hexes[ge, a]
             for i in range(3):
-                nodal[nx(0, a, i, k)] = X[nd, i]
-                nodal[nx(1, a, i, k)] = x[nd, i]
+                nodal[nx(0, a, i, k)] = X[nd, i] - (X[n0, i] if RELATIVE else 0.0)
+                nodal[nx(1, a, i, k)] = x[nd, i] - (x[n0, i] if RELATIVE else 0.0)
                 nodal[nx(2, a, i, k)] = v[nd, i]
                 dot += force[ge, a, i] * v[nd, i] * dt_prev
         w[ix(EL_OLD_DOT, k)] = dot

@@ -9,6 +9,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from cordsim.precision import check_precision
+
 FORMULATIONS = ("full", "reduced")
 BC_KINDS = ("fixed", "velocity", "displacement")
 
@@ -32,18 +34,21 @@ def _check_range(key: str, value: float, lo: float, hi: float, *, lo_open: bool 
 
 @dataclass(frozen=True)
 class PartSpec:
-    """One part: its material object (``cordsim.materials.build``), element formulation and, for
-    ``reduced``, the hourglass coefficient kappa (stiffness k = 4 kappa G V0^(1/3), see
-    :mod:`cordsim.solver.setup`)."""
+    """One part: its material object (``cordsim.materials.build``), element formulation, for
+    ``reduced`` the hourglass coefficient kappa (stiffness k = 4 kappa G V0^(1/3), see
+    :mod:`cordsim.solver.setup`), and the working precision of its element and law arithmetic
+    (:mod:`cordsim.precision`)."""
 
     material: Any
     formulation: str = "full"
     hourglass_coefficient: float = 0.1
+    precision: str = "float64"
 
     def __post_init__(self) -> None:
         if self.formulation not in FORMULATIONS:
             raise ValueError(f"formulation = {self.formulation!r}; allowed: {FORMULATIONS}")
         _check_range("hourglass_coefficient", self.hourglass_coefficient, 0.0, 1.0)
+        check_precision("precision", self.precision)
 
 
 @dataclass(frozen=True)
