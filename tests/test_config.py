@@ -59,6 +59,8 @@ def _with(config, path, value):
         (("materials", "cord", "viscoelastic", "history_precision"), "float16",
          "materials.cord.viscoelastic.history_precision = 'float16': must be one of 'float64', "
          "'float32'"),
+        (("impact", "precision"), "double",
+         "impact.precision = 'double': must be one of 'float64', 'float32'"),
     ],
 )
 def test_bad_value_names_key_value_and_range(config, path, value, expected):

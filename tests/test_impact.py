@@ -115,6 +115,9 @@ def test_bad_settings_name_key_value_and_range():
         settings_from_config({"mesh": "m", "bogus": 1.0})
     with pytest.raises(ValueError, match="pellets\\[\\].name = 'IV'"):
         pellet_from_config({"pellets": [{"name": "I", "face_area_mm2": 314.0}]}, "IV")
+    with pytest.raises(ValueError, match="precision = 'float16' is out of range; allowed: "
+                                         "float64, float32"):
+        settings_from_config({"mesh": "m", "precision": "float16"})
 
 
 def test_config_section_converts_units():

@@ -22,8 +22,10 @@ from __future__ import annotations
 
 import ast
 import importlib
+import importlib.util
 import inspect
 import sys
+import threading
 import types
 from typing import Any, NamedTuple
 
@@ -46,6 +48,9 @@ REPLACED = {"cordsim.materials.vecmath": "cordsim.materials.vecmath32"}
 
 _MATH_CONSTANTS = ("nan", "inf", "pi", "e", "tau")
 _TWINS: dict[str, types.ModuleType] = {}
+#: one builder at a time (the engine's threads ask for the element twins; a twin builds the twins
+#: it imports, hence reentrant)
+_BUILDING = threading.RLock()
 
 
 def check_precision(key: str, value: Any) -> str:
@@ -136,8 +141,13 @@ def twin(name: str) -> types.ModuleType:
         return importlib.import_module(REPLACED[name])
     if name not in TWINNED:
         raise ValueError(f"module {name!r} has no float32 twin; allowed: {sorted(TWINNED)}")
-    if name in _TWINS:
-        return _TWINS[name]
+    with _BUILDING:
+        return _TWINS[name] if name in _TWINS else _build(name)
+
+
+def _build(name: str) -> types.ModuleType:
+    """The twin of ``name``, registered (here and in ``sys.modules``) before its source runs, so
+    that an import which reaches it again finds it."""
     original = importlib.import_module(name)
     path = inspect.getsourcefile(original)
     tree = _Single(original.__package__).visit(ast.parse(inspect.getsource(original)))
