@@ -14,6 +14,8 @@ def test_benchmark_reports_every_row(tmp_path):
                        "--out", str(out)]) == 0
     records = json.loads(out.read_text())
     assert {r["formulation"] for r in records} == {"full", "reduced"}
+    assert {(r["formulation"], r["precision"]) for r in records} == {
+        (f, p) for f in ("full", "reduced") for p in ("float64", "float32")}
     for r in records:
         for key in ("kernel_ns_per_element_cycle", "kernel_cpu_ns_per_element_cycle",
                     "kinematics_cpu_ns_per_element_cycle", "cycle_cpu_ns_per_element_cycle",
