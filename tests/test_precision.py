@@ -40,9 +40,9 @@ def _random_gradients(n: int, spread: float, seed: int = 7) -> np.ndarray:
 def test_the_float32_law_matches_its_float64_self(cord):
     """Stress, sound speed and energy of the QLV Ogden cord at 200 random deformation gradients
     with stretches within about +-30%, in float32 against float64: relative to the largest stress
-    component, within 1e3 eps32 (6e-5): the inputs F are rounded to eps32, and the stress is a
+    component, within 1e3 eps32 (1.2e-4): the inputs F are rounded to eps32, and the stress is a
     difference of terms up to K (J - 1) ~ 400 times the deviatoric stress (nu = 0.499), so
-    round-off of J is amplified by that ratio; measured 3e-6."""
+    round-off of J is amplified by that ratio; measured 1.7e-5."""
     single = single_precision(cord)
     worst = 0.0
     for F in _random_gradients(200, 0.1):
