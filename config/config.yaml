@@ -127,8 +127,10 @@ impact:                        # Persson et al. (2009) pellet impact, paper "Tra
   relax_max_cycles: 50000
   energy_tolerance: 0.05       # solver stops if |balance error| > 5% of the largest energy
   formulation: full            # paper: fully integrated hexahedra
-  # precision: float32         # element and law arithmetic (absent: float64; nodal state and
-                               # time integration stay float64; docs/performance.md, "Mixed
+  precision: float32           # element and law arithmetic | float64 (nodal state and time
+                               # integration stay float64; the 0.8 mm validation runs' table
+                               # within 0.04 points of float64; the relaxation, the indentation
+                               # and the gap stage run float64: docs/performance.md, "Mixed
                                # precision")
   compression_reference: nominal  # transverse compression = on-axis deformation / the section's
                                # depth as meshed, before the pre-stretch | relaxed: / the relaxed,

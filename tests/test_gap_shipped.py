@@ -12,6 +12,7 @@ import pytest
 import xarray as xr
 
 from cordsim.gap import shipped
+from cordsim.gap.jobs import impact_section
 from cordsim.gap.pipeline import SHIPPED_LIBRARY, load_config, load_library, shipped_configuration
 from cordsim.io import write_netcdf
 
@@ -46,6 +47,18 @@ def test_a_material_value_restamps_every_run_and_an_emulator_option_none(cfg):
     smooth = copy.deepcopy(cfg)
     smooth["gap"]["library"]["smoothing"] = 0.5   # read by the emulator fit, by no run
     assert shipped.stamps(smooth) == base
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_the_working_precision_restamps_no_run(cfg, precision):
+    """The gap stage runs in float64 whatever ``impact.precision`` says (its effect variants
+    have no float32 form): the key is not part of a run's parameters."""
+    other = copy.deepcopy(cfg)
+    other["impact"]["precision"] = precision
+    bare = copy.deepcopy(cfg)
+    bare["impact"].pop("precision", None)
+    assert shipped.stamps(other) == shipped.stamps(bare)
+    assert "precision" not in impact_section(other)
 
 
 def test_a_mesh_specification_restamps_only_its_runs(cfg):

@@ -101,6 +101,12 @@ def runs(*groups, relax=True):
              "study_richardson": 1, "study_table": 1, "study_figure": 1, "study_reproduction": 1,
              **GAP, **REPORT},
         ),
+        (  # the working precision: every impact run but the relaxations (float64 always)
+            # and their tables and figures -- never a gap run (float64 always:
+            # cordsim.gap.jobs.NOT_GAP_IMPACT_KEYS)
+            {"impact": {"precision": "float64"}},
+            {**IMPACT, **runs(*STUDY_RUNS, relax=False), **STUDIES, **REPORT},
+        ),
         (  # the field output step: the validation runs (they take the frames), their field
             # files and everything that reads the runs (the deck reads their section) -- no study
             # or gap run (they take no frames), no relaxation (the frames come after it)

@@ -20,10 +20,16 @@ SIMULATION_SOURCES = (*JIT_SOURCES, "scenarios", "analysis", "gap/effects.py", "
                       "gap/library.py", "gap/trials.py", "gap/virtual_experiment.py")
 
 
+#: ``impact`` keys the gap stage's runs do not take: the field output step (they write no
+#: frames) and the working precision (they run in float64: the effect variants have no float32
+#: form, and a library compares its runs with one another)
+NOT_GAP_IMPACT_KEYS = ("field_output_interval_us", "precision")
+
+
 def impact_section(cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``impact`` section as the gap stage's runs read it: without the field output step
-    (they write no frames, so that value reruns none of them)."""
-    return {k: v for k, v in cfg["impact"].items() if k != "field_output_interval_us"}
+    """The ``impact`` section as the gap stage's runs read it, without
+    :data:`NOT_GAP_IMPACT_KEYS` (so that those values rerun none of them)."""
+    return {k: v for k, v in cfg["impact"].items() if k not in NOT_GAP_IMPACT_KEYS}
 
 
 def materials(cfg: Mapping[str, Any]) -> dict[str, Any]:
