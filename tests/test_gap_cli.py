@@ -81,3 +81,18 @@ def test_virtual_settings_from_config_units_and_keys():
         VirtualSettings.from_config({"noise_mm": 0.1})
     with pytest.raises(ValueError, match="gap.virtual.n_trials = 0"):
         VirtualSettings.from_config({"n_trials": 0})
+
+
+def test_a_virtual_experiment_runs_in_float64_whatever_the_impact_precision(monkeypatch,
+                                                                            tmp_path):
+    """The configuration's float32 impact runs do not reach the gap stage's virtual experiments
+    (effect variants have no float32 form): the impact section they get has no precision."""
+    from cordsim.gap import pipeline
+    cfg = pipeline.load_config([])
+    assert cfg["impact"]["precision"] == "float32"
+    given = {}
+    monkeypatch.setattr(pipeline, "mesh_by_name", lambda *args: None)
+    monkeypatch.setattr(pipeline, "generate", lambda *args: given.setdefault("impact", args[6]))
+    pipeline.virtual_experiment(tmp_path, {"cord_damage": None}, 0, cfg)
+    assert "precision" not in given["impact"]
+    assert given["impact"]["subcycle"] == cfg["impact"]["subcycle"]

@@ -28,6 +28,7 @@ from cordsim.gap import report as gap_report
 from cordsim.gap import shipped, space
 from cordsim.gap.diagnose import diagnose, emulators_from_library
 from cordsim.gap.diagnosis import Diagnosis, DiagnosisSettings
+from cordsim.gap.jobs import impact_section
 from cordsim.gap.library import cases, run_settings
 from cordsim.gap.trials import read_experiment
 from cordsim.gap.virtual_experiment import VirtualSettings, generate
@@ -163,6 +164,6 @@ def virtual_experiment(out: str | Path, effects: Mapping[str, Mapping[str, float
     if any(c.channel == "indentation" for c in case_list):
         meshes["indentation"] = mesh_by_name(cfg, virt["indentation_mesh"], mesh_dir)
     mats = {"cord": cfg["materials"]["cord"], "pia": cfg["materials"]["pia"]}
-    return generate(out, effects, seed, case_list, meshes, mats, cfg["impact"],
+    return generate(out, effects, seed, case_list, meshes, mats, impact_section(cfg),
                     cfg["indentation"], library_settings(cfg), nuisance(cfg),
                     VirtualSettings.from_config(virt))
