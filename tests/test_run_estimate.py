@@ -8,40 +8,53 @@ from pathlib import Path
 
 import pytest
 
-from cordsim.plan.estimate import SMALL_JOB_S, job_cost, load_costs, summary
+from cordsim.plan.estimate import SMALL_JOB_S, JobCost, job_cost, load_costs, summary
 
 ROOT = Path(__file__).resolve().parents[1]
 COSTS = load_costs(ROOT / "workflow" / "job_costs.csv")
 
 
-@pytest.mark.parametrize("rule, run, expected", [
-    ("impact_run", "III_mesh_h0.2", (2800.0, 1)),
-    ("impact_run", "I_mesh_h0.4", (340.0, 1)),
-    ("impact_run", "I_pia_t0", (45.0, 1)),          # the bare cord, not the 0.13 mm pia
-    ("impact_run", "I_pia_t0.13", (90.0, 1)),
-    ("impact_run", "II_velocity_max", (90.0, 1)),
-    ("impact_run", "II_overstress", (285.0, 1)),
-    ("impact_relax", "impact_h0.2_t0.13_quarter_ffa664f6e833", (345.0, 2)),
-    ("impact_relax", "impact_h0.8_t0.13_quarter_28b43da5bb6f", (55.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r0.5_dt40us", (780.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r5", (290.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r0.5", (540.0, 1)),
-    ("indentation_run", "indentation_h0.8_t0.13_quarter_overstress_r50", (45.0, 1)),
-    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r50", (135.0, 1)),
-    ("fig7", "", (SMALL_JOB_S, 1)),
+def row(rule: str, pattern: str) -> tuple[float, int]:
+    """(seconds, threads) of the table's row for ``rule`` with ``pattern`` (its measured values
+    change with each measurement; which row a run gets does not)."""
+    (found,) = [c for c in COSTS if c.rule == rule and c.pattern.pattern == pattern]
+    return found.seconds, found.threads
+
+
+@pytest.mark.parametrize("rule, run, pattern", [
+    ("impact_run", "III_mesh_h0.2", r"_mesh_h0\.2$"),
+    ("impact_run", "I_mesh_h0.4", r"_mesh_h0\.4$"),
+    ("impact_run", "I_pia_t0", r"_pia_t0$"),          # the bare cord, not the 0.13 mm pia
+    ("impact_run", "I_pia_t0.13", r"_(pia|velocity)_"),
+    ("impact_run", "II_velocity_max", r"_(pia|velocity)_"),
+    ("impact_run", "II_overstress", ""),
+    ("impact_relax", "impact_h0.2_t0.13_quarter_ffa664f6e833", r"_h0\.2_"),
+    ("impact_relax", "impact_h0.8_t0.13_quarter_28b43da5bb6f", ""),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r0.5_dt40us",
+     r"_r0\.5_dt40us$"),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r5", r"_r5$"),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_normalized_r0.5", r"_r0\.5"),
+    ("indentation_run", "indentation_h0.8_t0.13_quarter_overstress_r50", r"h0\.8_.*_r50$"),
+    ("indentation_run", "indentation_h0.45_t0.13_quarter_overstress_r50", r"_r50$"),
 ])
-def test_each_run_gets_its_rows_cost(rule, run, expected):
-    assert job_cost(COSTS, rule, run) == expected
+def test_each_run_gets_its_rows_cost(rule, run, pattern):
+    assert job_cost(COSTS, rule, run) == row(rule, pattern)
+
+
+def test_a_rule_without_a_row_is_a_short_job():
+    assert job_cost(COSTS, "fig7", "") == (SMALL_JOB_S, 1)
 
 
 def test_summary_is_thread_time_over_cores():
     """Three 0.2 mm runs (2800 thread-s each), six validation runs (285 s) and 10 small jobs
     (5 s): 8,400 + 1,710 + 50 = 10,160 thread-s, over 2 cores 5,080 s = 1 h 25 min; a rule
     under a minute of thread time is counted among the short jobs."""
+    costs = [JobCost("impact_run", re.compile(r"_mesh_h0\.2$"), 2800.0, 1),
+             JobCost("impact_run", re.compile(""), 285.0, 1)]
     jobs = ([("impact_run", f"{p}_mesh_h0.2") for p in ("I", "II", "III")]
             + [("impact_run", f"{p}_{r}") for p in ("I", "II", "III")
                for r in ("overstress", "normalized")] + [("fig7", "")] * 10)
-    text = summary(jobs, COSTS, 2)
+    text = summary(jobs, costs, 2)
     assert text.startswith("This run: 19 jobs, about 1 h 25 min with 2 cores")
     assert "  impact_run: 9 jobs, about 2 h 48 min of thread time" in text
     assert text.endswith("and 10 short jobs of 1 rule")
