@@ -130,6 +130,15 @@ def test_strata_count_every_case_once_and_flag_wrong_singles():
     assert s[s["snr"] == "no oracle"]["cases"].tolist() == [1]  # a suite run without it
 
 
+def test_set_answers_are_counted_by_size_and_every_candidate_sets_apart():
+    """Sets by number of members; a set of every candidate (here 3) counted on its own line;
+    causes, pairs, none, unexplained and unreachable rows (no answer) are not sets."""
+    rows = pd.DataFrame({"answer": ["a|b", "a", "a+b", "a|b|c", None, "none", "b|c",
+                                    "unexplained"]})
+    assert benchmark.set_sizes(rows, 3) == {"sets of 2": 2, "sets of 3": 1,
+                                            "sets of every candidate": 1}
+
+
 def test_oracle_snr_is_the_rms_of_the_change_over_the_noise():
     assert benchmark.oracle_snr([np.full(10, 3.0), np.full(30, 1.0)], [1.0, 0.5]) \
         == pytest.approx(math.sqrt((10 * 9 + 30 * 4) / 40))

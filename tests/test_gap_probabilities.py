@@ -125,6 +125,18 @@ def _settings(candidates):
                              n_starts=2, gap_threshold=0.02)
 
 
+def _gates(gap=0.05, threshold=0.005):
+    return answer.Gates(gap, threshold, residual_fraction=0.35,
+                        emulator_margin=1.0, bic_margin=10.0)
+
+
+def _answer(rows, held=None, held_error=0.0, gates=None, probs=None, cause="cord_damage"):
+    return answer.decide_answer(
+        cause, "point reason", gates or _gates(), probs or {"none": 0.0, "cord_damage": 1.0},
+        {"none": ranking_row("none", bic=100.0, calibration_rel_rms=0.05), **rows},
+        lambda m: held, lambda m: held_error, name_probability=0.9)
+
+
 @pytest.mark.parametrize("held,named", [((0.05, 0.015), True), ((0.05, 0.02), False),
                                          ((0.05, 0.06), False), ((0.004, 0.0045), True)])
 def test_a_named_cause_must_explain_the_held_out_gap_too(held, named):
@@ -132,13 +144,55 @@ def test_a_named_cause_must_explain_the_held_out_gap_too(held, named):
     most residual_fraction (35%) of the held-out gap, or the threshold where that is larger:
     0.015 of 0.05 passes, 0.02 (40%) does not, nor a held-out gap that grows; a held-out gap
     already within the threshold (0.004) cannot fail it."""
-    got = answer.decide_answer(
-        "cord_damage", "", 0.05, 0.005, {"none": 0.0, "cord_damage": 1.0},
-        {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.004)}, lambda m: held,
-        name_probability=0.9, residual_fraction=0.35)
+    got = _answer({"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.004)}, held)
     assert (got.label == "cord_damage") is named, got.reason
     if not named:
         assert got.label == "unexplained" and "held-out gap" in got.reason
+
+
+def test_the_gates_allow_for_the_models_emulator_error():
+    """A model cannot fit or predict closer than its emulator: with the calibration gap 0.02,
+    threshold 0.005 and an emulator error of 0.008, a residual of 0.009 (45%) is within
+    hypot(0.005, 0.008) = 0.0094 and passes; 0.010 does not. On the held-out trials the same
+    with the held-out emulator error: 0.009 of 0.02 passes with an error of 0.008 there, fails
+    with 0.002 (hypot 0.0054)."""
+    gates = _gates(gap=0.02)
+    def row(rms):
+        return {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=rms,
+                                           emulator_error=0.008)}
+    assert _answer(row(0.009), gates=gates).label == "cord_damage"
+    assert _answer(row(0.010), gates=gates).label == "unexplained"
+    calibrated = {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.003)}
+    assert _answer(calibrated, (0.02, 0.009), 0.008, gates).label == "cord_damage"
+    assert _answer(calibrated, (0.02, 0.009), 0.002, gates).label == "unexplained"
+
+
+def test_a_model_may_resolve_the_gap_on_the_held_out_trials():
+    """A model that removes less of the calibration gap than its emulator's error (0.02 -> 0.004
+    with an error of 0.02) is still named when its prediction of the held-out pellet removes
+    more than its emulator's error there (0.02 -> 0.004 with 0.005), and not when that error is
+    0.02 as well."""
+    rows = {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.004,
+                                       emulator_error=0.02)}
+    gates = _gates(gap=0.02)
+    assert _answer(rows, (0.02, 0.004), 0.005, gates).label == "cord_damage"
+    got = _answer(rows, (0.02, 0.004), 0.02, gates)
+    assert got.label == "unexplained" and "removes no more" in got.reason
+
+
+def test_a_single_cause_with_rivals_in_bic_is_a_set():
+    """P(cord_damage) = 1 names it alone only when every other single candidate fits the
+    calibration worse by at least bic_margin (10) in BIC: pia_failure 9.9 above it joins the
+    set, 10.1 above it does not; a pair rival never widens the answer."""
+    probs = {"none": 0.0, "cord_damage": 1.0, "pia_failure": 0.0, "fluid_flow+pia_failure": 0.0}
+    def rows(bic_pia):
+        return {"cord_damage": ranking_row("cord_damage", bic=0.0, calibration_rel_rms=0.004),
+                "pia_failure": ranking_row("pia_failure", bic=bic_pia),
+                "fluid_flow+pia_failure": ranking_row("fluid_flow+pia_failure", bic=-5.0)}
+    got = _answer(rows(9.9), probs=probs)
+    assert (got.label, got.kind, got.model) == ("cord_damage|pia_failure", "set", "cord_damage")
+    assert got.probability == pytest.approx(1.0) and "pia_failure fit" in got.reason
+    assert _answer(rows(10.1), probs=probs).label == "cord_damage"
 
 
 def test_a_clear_single_mechanism_is_named(ems_with_twin):

@@ -10,22 +10,35 @@ presence probability is P(a) = sum of p_m over the models m that contain a. With
   present mechanism, P(S) = sum of p_m over the effect models m that contain a member of S,
   exceeds q (the most probable such set among those of its size), written ``a|b`` ("a or b, or
   both": mechanisms these data do not tell apart);
-* when no set exceeds q (the baseline itself holds more than 1 - q), ``unexplained``.
+* when no set exceeds q (the baseline itself holds more than 1 - q), ``unexplained``;
+* a single cause becomes the set of it and its *rivals*: the other single candidates whose
+  calibration BIC is less than ``bic_margin`` above its own (the margin by which a candidate
+  must beat the baseline: a rival the data do not reject as strongly is not ruled out). The
+  probabilities alone would name the cause: they carry each model's emulator error in its
+  likelihood, so a rival that fits as well through a less exact emulator (pia tearing's, 2.9%
+  of the peak) loses its probability without losing to the data.
 
 ``none`` and ``unexplained`` keep the meaning of the point decision
 (:func:`cordsim.gap.decision.decide`): ``none`` when the calibration gap is within the
-threshold; ``unexplained`` when the answer's most probable model does not resolve the gap
-(remove more of it than its emulator's error), or leaves more than ``residual_fraction`` of
-the calibration gap or of the held-out gap (each or its threshold, where larger): a model that
-fits the calibration but predicts the held-out trials no better than halfway has not explained
-the gap, it has absorbed it (on emulator-level cases an unloading slowed 2.5-fold, the paper's
-gap, was fitted by cord damage and pia tearing at the ends of their ranges and left 70% of the
-held-out gap).
+threshold; ``unexplained`` when the answer's most probable model
+
+* does not *resolve* the gap: removes no more of the calibration gap than ``emulator_margin``
+  times its emulator's error there, nor of the held-out gap than that times its emulator's
+  error on the held-out cases (a model fitted on one pellet that predicts another beyond its
+  emulators' error has not fitted an emulator's error);
+* or leaves more than ``residual_fraction`` of the calibration gap, or of the held-out gap,
+  each or what noise and its emulator allow there (the threshold and the model's emulator
+  error on those cases, in quadrature), where larger: a model that fits the calibration but
+  predicts the held-out trials no better than halfway has not explained the gap, it has
+  absorbed it (on emulator-level cases an unloading slowed 2.5-fold, the paper's gap, was
+  fitted by cord damage and pia tearing at the ends of their ranges and left 70% of the
+  held-out gap).
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -110,43 +123,88 @@ def members_of(answer_label: str, kind: str) -> tuple[str, ...]:
     return tuple(answer_label.split(SET_SEPARATOR if kind == "set" else "+"))
 
 
-def decide_answer(point_cause: str, point_reason: str, gap: float, threshold: float,
+@dataclass(frozen=True)
+class Gates:
+    """What an answer's model is held against (the module docstring): the calibration gap,
+    its applied threshold and the settings read."""
+
+    gap: float
+    threshold: float
+    residual_fraction: float
+    emulator_margin: float
+    bic_margin: float
+
+
+def rivals(cause: str, rows: Mapping[str, RankingRow], bic_margin: float) -> tuple[str, ...]:
+    """The other single candidates whose calibration BIC is less than ``bic_margin`` above
+    that of ``cause`` (or below it)."""
+    ref = rows[cause].bic
+    return tuple(sorted(m for m, r in rows.items() if m not in (cause, BASELINE)
+                        and len(model_for(m).effects) == 1 and r.bic - ref < bic_margin))
+
+
+def failed_gate(model: str, row: RankingRow, gates: Gates,
+                held: tuple[float, float] | None, held_error: float) -> str | None:
+    """Why ``model`` (its ranking row; its held-out gaps, baseline's and its own, and its
+    emulator error on the held-out cases) does not explain the gap, or None when it does."""
+    g, margin = gates, gates.emulator_margin
+    resolved = (g.gap - row.calibration_rel_rms > margin * row.emulator_error
+                or (held is not None and held[0] - held[1] > margin * held_error))
+    if not resolved:
+        return (f"its model {model} removes no more of the calibration gap than "
+                f"{margin} x its emulator's error ({row.emulator_error:.4f}), nor of the "
+                f"held-out gap than {margin} x its error there ({held_error:.4f})")
+    allowed = max(math.hypot(g.threshold, row.emulator_error), g.residual_fraction * g.gap)
+    if row.calibration_rel_rms > allowed:
+        return (f"its model {model} leaves {row.calibration_rel_rms:.4f} of {g.gap:.4f} (more "
+                f"than residual_fraction {g.residual_fraction} and what noise and its emulator "
+                f"allow, {allowed:.4f})")
+    if held is not None:
+        allowed = max(math.hypot(g.threshold, held_error), g.residual_fraction * held[0])
+        if held[1] > allowed:
+            return (f"its model {model} leaves {held[1]:.4f} of the held-out gap "
+                    f"{held[0]:.4f} (more than residual_fraction {g.residual_fraction} and "
+                    f"what noise and its emulator allow, {allowed:.4f})")
+    return None
+
+
+def decide_answer(point_cause: str, point_reason: str, gates: Gates,
                   model_probabilities: Mapping[str, float],
                   rows: Mapping[str, RankingRow],
                   held_gaps: Callable[[str], tuple[float, float] | None],
-                  name_probability: float, residual_fraction: float) -> Answer:
-    """The answer from the point decision's cause and reason (its ``none`` stands), the
-    calibration gap and its applied threshold, the model probabilities, the ranking rows by
-    model (``resolved``, ``calibration_rel_rms``) and the held-out gaps (baseline, model) of a
-    model (None without held-out cases)."""
+                  held_error: Callable[[str], float], name_probability: float) -> Answer:
+    """The answer (the module docstring) from the point decision's cause and reason, the
+    gates, the model probabilities, the ranking rows by model (``bic``,
+    ``calibration_rel_rms``, ``emulator_error``), the held-out gaps (baseline, model) of a
+    model (None without held-out cases) and a model's emulator error on the held-out cases."""
     if point_cause == BASELINE:
         return Answer(BASELINE, (), "none", model_probabilities.get(BASELINE), None, point_reason)
     found = supported(model_probabilities, name_probability)
     if found is None:
         p0 = model_probabilities.get(BASELINE, 0.0)
         return Answer(UNEXPLAINED, (), "unexplained", None, None,
-                      f"calibration gap {gap:.4f} but no set of candidates holds more than "
-                      f"{name_probability} of the probability (the baseline holds {p0:.3f})")
+                      f"calibration gap {gates.gap:.4f} but no set of candidates holds more "
+                      f"than {name_probability} of the probability (the baseline holds "
+                      f"{p0:.3f})")
     kind, members, prob, model = found
     name = label(kind, members)
-    row = rows[model]
-    if not row.resolved:
-        why = f"its model {model} removes no more of the gap than its emulator's error"
-    elif row.calibration_rel_rms > max(threshold, residual_fraction * gap):
-        why = (f"its model {model} leaves {row.calibration_rel_rms:.4f} of {gap:.4f} (more "
-               f"than residual_fraction {residual_fraction} and threshold {threshold:.4f})")
-    elif ((held := held_gaps(model)) is not None
-          and held[1] > max(threshold, residual_fraction * held[0])):
-        why = (f"its model {model} leaves {held[1]:.4f} of the held-out gap {held[0]:.4f} "
-               f"(more than residual_fraction {residual_fraction} and threshold "
-               f"{threshold:.4f})")
-    else:
-        return Answer(name, members, kind, prob, model,
-                      f"P = {prob:.3f} > name_probability {name_probability}; calibration gap "
-                      f"{gap:.4f} -> {row.calibration_rel_rms:.4f} with {model}")
-    return Answer(UNEXPLAINED, (), "unexplained", None, None,
-                  f"{name} (P = {prob:.3f}) is supported, but {why}")
+    why = failed_gate(model, rows[model], gates, held_gaps(model), held_error(model))
+    if why is not None:
+        return Answer(UNEXPLAINED, (), "unexplained", None, None,
+                      f"{name} (P = {prob:.3f}) is supported, but {why}")
+    fit = f"calibration gap {gates.gap:.4f} -> {rows[model].calibration_rel_rms:.4f} with {model}"
+    others = rivals(members[0], rows, gates.bic_margin) if kind == "single" else ()
+    if others:
+        members = tuple(sorted((*members, *others)))
+        return Answer(label("set", members), members, "set", set_probability(
+            members, model_probabilities), model,
+            f"P({name}) = {prob:.3f} > name_probability {name_probability}, but "
+            f"{', '.join(others)} fit the calibration within bic_margin {gates.bic_margin} "
+            f"in BIC; {fit}")
+    return Answer(name, members, kind, prob, model,
+                  f"P = {prob:.3f} > name_probability {name_probability}; {fit}")
 
 
-__all__ = ["SET_SEPARATOR", "UNEXPLAINED", "Answer", "decide_answer", "label",
-           "mechanism_probabilities", "members_of", "set_probability", "supported"]
+__all__ = ["SET_SEPARATOR", "UNEXPLAINED", "Answer", "Gates", "decide_answer", "failed_gate",
+           "label", "mechanism_probabilities", "members_of", "rivals", "set_probability",
+           "supported"]

@@ -171,6 +171,18 @@ def strata(rows: pd.DataFrame, edges: Sequence[float] = (0.0, VISIBLE_SNR, SEEN_
     return pd.DataFrame(out)
 
 
+def set_sizes(rows: pd.DataFrame, n_candidates: int) -> dict[str, int]:
+    """The set answers (``a|b``) by number of members, and how many of them hold every one of
+    the ``n_candidates``: such a set says there is an effect and nothing of which, and a
+    ``correct_set`` of it is correct by construction."""
+    sets = rows["answer"].dropna().astype(str)
+    size = sets.str.split(SET_SEPARATOR, regex=False).str.len()
+    size = size[size > 1]
+    out = {f"sets of {k}": int((size == k).sum()) for k in sorted(size.unique())}
+    out["sets of every candidate"] = int((size == n_candidates).sum())
+    return out
+
+
 def confusion(rows: pd.DataFrame) -> pd.DataFrame:
     """Counts of answers (columns) per expected answer (rows)."""
     return pd.crosstab(rows["expected"], rows["answer"])

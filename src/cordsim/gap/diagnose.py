@@ -31,9 +31,11 @@
   with the emulators' errors in the likelihood (:mod:`cordsim.gap.evidence`), the posterior
   ``model_probabilities`` (:mod:`cordsim.gap.decision`), each mechanism's presence probability
   (``mechanism_probabilities``), and the cause, pair or smallest set of candidates (``a|b``)
-  whose probability exceeds ``name_probability``; ``none`` as the point decision's, and
-  ``unexplained`` when no set is probable or its most probable model fails the point
-  decision's resolution, residual and held-out tests. ``cause`` stays the point decision;
+  whose probability exceeds ``name_probability``, a single cause widened to a set by the
+  single candidates within ``bic_margin`` of it in BIC (its rivals); ``none`` as the point
+  decision's, and ``unexplained`` when no set is probable or its most probable model fails the
+  resolution, residual and held-out gates, which allow for its emulator's error on the
+  calibration and the held-out cases. ``cause`` stays the point decision;
 * ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
   of the best candidate's (or below it), resolved or not: mechanisms these trials do not tell
   apart from the one named (reported, not decided on; pia tearing near its onset and cord
@@ -73,7 +75,7 @@ import xarray as xr
 
 from cordsim.analysis import until_return
 from cordsim.gap import emulator, space
-from cordsim.gap.answer import Answer, decide_answer, mechanism_probabilities
+from cordsim.gap.answer import Answer, Gates, decide_answer, mechanism_probabilities
 from cordsim.gap.decision import (alternatives, applied_threshold, case_weights, judge, model_error,
                                   model_probabilities, noise_floor, noise_level, parsimonious)
 from cordsim.gap.diagnosis import (BestCandidate, ChannelThreshold, Diagnosis, DiagnosisSettings,
@@ -170,7 +172,7 @@ def diagnose(trials: Sequence[Trial], emulators: Mapping[tuple[str, str], emulat
     fitted = fit_models(split_trials(trials, emulators, settings), emulators, settings)
     readings = read_scopes(fitted, checks)
     decision = decide_cause(fitted, readings)
-    return assemble(fitted, readings, decision, answer_of(fitted, decision), checks)
+    return assemble(fitted, readings, decision, answer_of(fitted, decision, checks), checks)
 
 
 @dataclass(frozen=True)
@@ -382,16 +384,25 @@ def decide_cause(fitted: FittedModels, readings: Mapping[str, ScopeReading]) -> 
     return PointDecision(cause, reason, channels, scope, readings["+".join(scope)], thresholds)
 
 
-def answer_of(fitted: FittedModels, decision: PointDecision) -> Answer:
+def answer_of(fitted: FittedModels, decision: PointDecision, checks: Checks) -> Answer:
     """The probability rule's answer (:func:`~cordsim.gap.answer.decide_answer`) on the point
-    decision's reading."""
+    decision's reading; ``checks`` give each model's emulator error on the held-out cases."""
     settings, verdict = fitted.settings, decision.reading.verdict
+    gates = Gates(verdict.gap, applied_threshold(settings.gap_threshold, settings.noise_multiple,
+                                                 verdict.noise_floor),
+                  settings.residual_fraction,
+                  settings.emulator_margin, settings.bic_margin)
+    held = fitted.trials.held_out_of(decision.scope)
+
+    def held_error(model: str) -> float:
+        return (model_error(model, case_weights(held, fitted.refit(BASELINE).residuals), checks)
+                if held else 0.0)
+
     return decide_answer(
-        decision.cause, decision.reason, verdict.gap,
-        applied_threshold(settings.gap_threshold, settings.noise_multiple, verdict.noise_floor),
-        verdict.model_probabilities, {r.model: r for r in decision.reading.ranking},
-        lambda m: fitted.held_out_gaps(decision.scope, m), settings.name_probability,
-        settings.residual_fraction)
+        decision.cause, decision.reason, gates, verdict.model_probabilities,
+        {r.model: r for r in decision.reading.ranking},
+        lambda m: fitted.held_out_gaps(decision.scope, m), held_error,
+        settings.name_probability)
 
 
 def assemble(fitted: FittedModels, readings: Mapping[str, ScopeReading],

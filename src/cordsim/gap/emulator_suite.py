@@ -47,6 +47,7 @@ import pandas as pd
 
 from cordsim.gap import benchmark, space
 from cordsim.gap.diagnose import diagnose
+from cordsim.gap.effects import CANDIDATES
 from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.emulator_benchmark import Emulators, development_emulators
 from cordsim.gap.fit import Predictor, model_for
@@ -223,8 +224,9 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
         settings: DiagnosisSettings, ss: SuiteSettings, replicates: int, seed: int
         ) -> pd.DataFrame:
     """Every case of :func:`plan`, made, diagnosed and scored (contract rows + the noise, the
-    point decision's cause, the calibration gap, its threshold and the answer's reason); a case :func:`make_case` cannot make is a row with outcome
-    ``unreachable`` (left out of every score)."""
+    point decision's cause, the calibration gap, its threshold and the answer's reason); a
+    case :func:`make_case` cannot make is a row with outcome ``unreachable`` (left out of
+    every score)."""
     cases = sorted({Case.from_key(c) for _, c in diagnosis_ems}, key=lambda c: c.key)
     cases = [c for c in cases if c.channel == "impact"]
     rng = np.random.default_rng(seed)
@@ -246,8 +248,8 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
 
 
 def summarise(rows: pd.DataFrame) -> str:
-    """The unreachable cases, the strata, the Brier scores and the reliability table, as
-    Markdown."""
+    """The unreachable cases, the strata, the Brier scores, the set answers by size and the
+    reliability table, as Markdown."""
     gone = rows[rows["outcome"] == "unreachable"]
     rows = rows[rows["outcome"] != "unreachable"]
     b = benchmark.brier(rows)
@@ -255,6 +257,8 @@ def summarise(rows: pd.DataFrame) -> str:
                         f"({', '.join(sorted(set(gone.truth + '@' + gone.snr.astype(str))))})",
                         benchmark.strata(rows).to_markdown(index=False),
                         " | ".join(f"{k} {v:.4g}" for k, v in b.items()),
+                        " | ".join(f"{k}: {v}" for k, v in benchmark.set_sizes(
+                            rows, len(CANDIDATES)).items()),
                         benchmark.reliability(rows).to_markdown(index=False),
                         benchmark.confusion(rows).to_markdown()])
 
