@@ -289,6 +289,8 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
     name_probability: 0.9    # the answer names a cause (or a pair) only when its presence
                              # probability exceeds this, else the smallest set of candidates
                              # above it (a|b), else unexplained (docs/gap.md, "Probabilities")
+    evidence_temperature: 3.0  # p_m ~ P_m Z_m^(1/T): the untempered evidence is overconfident
+                             # (docs/notes/2026-12-25-gap-rivals.md; T = 1: plain posterior)
     specimen_extrapolation: 0.25  # each trial is its own specimen with its own nuisances,
                              # which may lie this share of their library range beyond it
                              # (docs/gap.md, "Specimens")

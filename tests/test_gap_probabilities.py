@@ -74,6 +74,17 @@ def test_model_prior_and_posterior_sum_to_one():
     assert post["a"] / post["none"] == pytest.approx(0.5 * math.exp(2.0), rel=1e-12)
 
 
+def test_a_tempered_posterior_takes_the_evidence_to_the_power_one_over_t():
+    """With temperature 3 the odds of two models are the prior odds times the Bayes factor to
+    the 1/3: ln Z 2 against 0 at prior odds 1/2 gives 0.5 exp(2/3); T = 1 is Bayes' rule."""
+    prior = evidence.model_prior(["none", "a", "b"])
+    z = {"none": 0.0, "a": 2.0, "b": -4.0}
+    post = evidence.posterior(z, prior, temperature=3.0)
+    assert sum(post.values()) == pytest.approx(1.0, abs=1e-12)
+    assert post["a"] / post["none"] == pytest.approx(0.5 * math.exp(2.0 / 3.0), rel=1e-12)
+    assert evidence.posterior(z, prior, 1.0) == evidence.posterior(z, prior)
+
+
 def test_presence_probabilities_sum_the_models_that_hold_a_mechanism():
     probs = {"none": 0.1, "a": 0.3, "b": 0.2, "a+b": 0.4}
     assert answer.mechanism_probabilities(probs) == pytest.approx({"a": 0.7, "b": 0.6})
@@ -94,6 +105,15 @@ def test_the_answer_is_the_smallest_set_above_the_threshold(probs, expected):
 
 def test_no_set_when_the_baseline_holds_more_than_one_minus_the_threshold():
     assert answer.supported({"none": 0.2, "a": 0.5, "b": 0.3}, 0.9) is None
+
+
+def test_evidence_temperature_is_checked():
+    base = {"calibration": ["impact_I"], "evidence_temperature": 3}
+    assert DiagnosisSettings.from_config(base, ["cord_damage"]).evidence_temperature == 3
+    for bad in (0.5, 0, -1, 101, "warm"):
+        with pytest.raises(ValueError, match=r"gap\.diagnosis\.evidence_temperature = .* "
+                                             r"allowed: \[1, 100\]"):
+            DiagnosisSettings.from_config({**base, "evidence_temperature": bad}, ["cord_damage"])
 
 
 def test_name_probability_is_checked():

@@ -23,12 +23,13 @@ from cordsim.gap.where import sample_weights
 
 
 def model_probabilities(fits: Mapping[str, FitResult], cal: Sequence[Trial],
-                        checks: Mapping[str, Mapping[str, Any]]
+                        checks: Mapping[str, Mapping[str, Any]], temperature: float = 1.0
                         ) -> tuple[dict[str, float], dict[str, float]]:
     """(posterior probability, ln evidence) of every fitted model on the calibration trials
     ``cal`` (:mod:`cordsim.gap.evidence`): one noise model for all, per channel that of the fit
     with the smallest innovation sd (its sd and its trials' AR(1) coefficients), with each
-    model's emulator error (:func:`emulator_sd`) in quadrature."""
+    model's emulator error (:func:`emulator_sd`) in quadrature; the evidence tempered by
+    ``temperature``."""
     reference = {c: min(fits.values(), key=lambda f: f.sigma[c])
                  for c in {t.case.channel for t in cal}}
     noise = {c: f.sigma[c] for c, f in reference.items()}
@@ -39,7 +40,7 @@ def model_probabilities(fits: Mapping[str, FitResult], cal: Sequence[Trial],
     log_z = {name: evidence.fit_log_evidence(f, cal, noise, phis,
                                              emulator_sd(name, peak, checks))
              for name, f in fits.items()}
-    return evidence.posterior(log_z, evidence.model_prior(list(fits))), log_z
+    return evidence.posterior(log_z, evidence.model_prior(list(fits)), temperature), log_z
 
 
 def emulator_sd(name: str, peak: Mapping[str, float],

@@ -317,7 +317,8 @@ def read_scope(fitted: FittedModels, channels: tuple[str, ...], checks: Checks
     cal = fitted.trials.calibration_of(channels)
     gap = gap_split(cal, base.residuals, settings.split_compression).total_rel_rms
     weights = case_weights(cal, base.residuals)
-    probs, log_z = model_probabilities(fitted.fits, cal, checks)
+    probs, log_z = model_probabilities(fitted.fits, cal, checks,
+                                       settings.evidence_temperature)
     ranking = []
     for name, f in sorted(fitted.fits.items(), key=lambda kv: kv[1].bic):
         cal_rms = gap_split(cal, f.residuals, settings.split_compression).total_rel_rms

@@ -102,6 +102,7 @@ class DiagnosisSettings(_Record):
     pair_margin: float = 0.0
     gap_decision: str = "pooled"
     name_probability: float = 0.9
+    evidence_temperature: float = 1.0
     max_rel_se: float = 0.25
     n_starts: int = 4
     seed: int = 0
@@ -135,6 +136,9 @@ class DiagnosisSettings(_Record):
         check_setting("name_probability", self.name_probability,
                       isinstance(self.name_probability, (int, float))
                       and 0.5 < self.name_probability < 1, "(0.5, 1)")
+        check_setting("evidence_temperature", self.evidence_temperature,
+                      isinstance(self.evidence_temperature, (int, float))
+                      and 1 <= self.evidence_temperature <= 100, "[1, 100]")
         check_setting("n_starts", self.n_starts, self.n_starts >= 1, ">= 1")
         check_setting("specimen_extrapolation", self.specimen_extrapolation,
                       0.0 <= self.specimen_extrapolation <= 1.0, "[0, 1]")
@@ -151,7 +155,7 @@ class DiagnosisSettings(_Record):
         allowed = {"calibration", "pairs", "timing_offset_max_ms", "split_compression",
                    "gap_threshold", "bic_margin", "residual_fraction", "max_rel_se", "n_starts",
                    "seed", "discretisation_amplitude", "emulator_margin", "pair_margin",
-                   "noise_multiple", "gap_decision", "name_probability",
+                   "noise_multiple", "gap_decision", "name_probability", "evidence_temperature",
                    "specimen_extrapolation", "velocity_sd_m_s"}
         unknown = sorted(set(section) - allowed)
         check_setting("keys", unknown, not unknown, f"{sorted(allowed)}")

@@ -28,9 +28,13 @@ that correlation, (1 - phi^2) e^2 in innovation variance:
 s_(m,t)^2 = s_c^2 + (1 - phi_t^2) e_(m,t)^2. A model whose emulators are 2% wrong cannot then
 be preferred for a misfit difference of 1%.
 
-Posterior model probabilities p_m = P_m Z_m / sum_n P_n Z_n with the prior P over models of
-:func:`model_prior`: equal prior on the number of effects a model adds (0, 1, and 2 where pairs
-are fitted), split equally among the models of each size.
+Posterior model probabilities p_m = P_m Z_m^(1/T) / sum_n P_n Z_n^(1/T) with the prior P over
+models of :func:`model_prior`: equal prior on the number of effects a model adds (0, 1, and 2
+where pairs are fitted), split equally among the models of each size. T >= 1 tempers the
+evidence (a generalised posterior, learning rate 1/T): the likelihood holds the emulators'
+errors as stationary noise and the specimens within their bounds, and the data break both (an
+emulator's error is a smooth curve, a specimen lies beyond its bounds), so the untempered
+probabilities are overconfident; T = 1 is the plain posterior.
 """
 
 from __future__ import annotations
@@ -95,9 +99,12 @@ def model_prior(names: Sequence[str]) -> dict[str, float]:
     return {n: 1.0 / (len(sizes) * count[s]) for n, s in size.items()}
 
 
-def posterior(log_evidence: Mapping[str, float], prior: Mapping[str, float]) -> dict[str, float]:
-    """Posterior model probabilities from log evidences and a prior over the same models."""
-    logp = {n: math.log(prior[n]) + z for n, z in log_evidence.items()}
+def posterior(log_evidence: Mapping[str, float], prior: Mapping[str, float],
+              temperature: float = 1.0) -> dict[str, float]:
+    """Posterior model probabilities from log evidences and a prior over the same models, the
+    evidence tempered: p_m proportional to P_m Z_m^(1 / ``temperature``) (the module
+    docstring)."""
+    logp = {n: math.log(prior[n]) + z / temperature for n, z in log_evidence.items()}
     top = max(logp.values())
     weight = {n: math.exp(v - top) for n, v in logp.items()}
     total = sum(weight.values())
