@@ -430,6 +430,7 @@ properties:
           pair_margin: {type: number, minimum: 0}
           gap_decision: {enum: [pooled, per_channel]}
           name_probability: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1}
+          evidence_temperature: {type: number, minimum: 1, maximum: 100}
           specimen_extrapolation: {type: number, minimum: 0, maximum: 1}
           velocity_sd_m_s: {type: number, exclusiveMinimum: 0, maximum: 1}
           max_rel_se: {type: number, exclusiveMinimum: 0, maximum: 1}
