@@ -12,7 +12,7 @@ import pytest
 from scipy import integrate
 from test_gap_diagnose import NOMINAL, library, ranking_row, trials_from
 
-from cordsim.gap import answer, blind, emulator_benchmark, evidence
+from cordsim.gap import answer, blind, decision, emulator_benchmark, evidence
 from cordsim.gap.diagnose import diagnose
 from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.library import Case
@@ -146,15 +146,18 @@ def _settings(candidates):
 
 
 def _gates(gap=0.05, threshold=0.005):
-    return answer.Gates(gap, threshold, residual_fraction=0.35,
-                        emulator_margin=1.0, bic_margin=10.0)
+    return answer.Gates(gap, threshold, residual_fraction=0.35, emulator_margin=1.0)
 
 
 def _answer(rows, held=None, held_error=0.0, gates=None, probs=None, cause="cord_damage"):
+    """decide_answer on ``rows`` (and a baseline far behind), rivals within bic_margin 10 as
+    the diagnosis finds them (:func:`cordsim.gap.decision.alternatives`)."""
+    rows = {"none": ranking_row("none", bic=100.0, calibration_rel_rms=0.05), **rows}
+    def rivals(c):
+        return tuple(sorted(a.model for a in decision.alternatives(c, list(rows.values()), 10.0)))
     return answer.decide_answer(
         cause, "point reason", gates or _gates(), probs or {"none": 0.0, "cord_damage": 1.0},
-        {"none": ranking_row("none", bic=100.0, calibration_rel_rms=0.05), **rows},
-        lambda m: held, lambda m: held_error, name_probability=0.9)
+        rows, lambda m: held, lambda m: held_error, rivals, name_probability=0.9)
 
 
 @pytest.mark.parametrize("held,named", [((0.05, 0.015), True), ((0.05, 0.02), False),
@@ -189,10 +192,10 @@ def test_the_gates_allow_for_the_models_emulator_error():
 
 def test_a_model_may_resolve_the_gap_on_the_held_out_trials():
     """A model that removes less of the calibration gap than its emulator's error (0.02 -> 0.004
-    with an error of 0.02) is still named when its prediction of the held-out pellet removes
-    more than its emulator's error there (0.02 -> 0.004 with 0.005), and not when that error is
-    0.02 as well."""
-    rows = {"cord_damage": ranking_row("cord_damage", calibration_rel_rms=0.004,
+    with an error of 0.02: its ranking row unresolved) is still named when its prediction of
+    the held-out pellet removes more than its emulator's error there (0.02 -> 0.004 with
+    0.005), and not when that error is 0.02 as well."""
+    rows = {"cord_damage": ranking_row("cord_damage", resolved=False, calibration_rel_rms=0.004,
                                        emulator_error=0.02)}
     gates = _gates(gap=0.02)
     assert _answer(rows, (0.02, 0.004), 0.005, gates).label == "cord_damage"

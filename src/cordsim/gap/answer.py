@@ -132,25 +132,15 @@ class Gates:
     threshold: float
     residual_fraction: float
     emulator_margin: float
-    bic_margin: float
-
-
-def rivals(cause: str, rows: Mapping[str, RankingRow], bic_margin: float) -> tuple[str, ...]:
-    """The other single candidates whose calibration BIC is less than ``bic_margin`` above
-    that of ``cause`` (or below it)."""
-    ref = rows[cause].bic
-    return tuple(sorted(m for m, r in rows.items() if m not in (cause, BASELINE)
-                        and len(model_for(m).effects) == 1 and r.bic - ref < bic_margin))
 
 
 def failed_gate(model: str, row: RankingRow, gates: Gates,
                 held: tuple[float, float] | None, held_error: float) -> str | None:
-    """Why ``model`` (its ranking row; its held-out gaps, baseline's and its own, and its
-    emulator error on the held-out cases) does not explain the gap, or None when it does."""
+    """Why ``model`` (its ranking row, whose ``resolved`` is the calibration's resolution test;
+    its held-out gaps, baseline's and its own, and its emulator error on the held-out cases)
+    does not explain the gap, or None when it does."""
     g, margin = gates, gates.emulator_margin
-    resolved = (g.gap - row.calibration_rel_rms > margin * row.emulator_error
-                or (held is not None and held[0] - held[1] > margin * held_error))
-    if not resolved:
+    if not (row.resolved or (held is not None and held[0] - held[1] > margin * held_error)):
         return (f"its model {model} removes no more of the calibration gap than "
                 f"{margin} x its emulator's error ({row.emulator_error:.4f}), nor of the "
                 f"held-out gap than {margin} x its error there ({held_error:.4f})")
@@ -172,11 +162,13 @@ def decide_answer(point_cause: str, point_reason: str, gates: Gates,
                   model_probabilities: Mapping[str, float],
                   rows: Mapping[str, RankingRow],
                   held_gaps: Callable[[str], tuple[float, float] | None],
-                  held_error: Callable[[str], float], name_probability: float) -> Answer:
+                  held_error: Callable[[str], float],
+                  rivals: Callable[[str], tuple[str, ...]], name_probability: float) -> Answer:
     """The answer (the module docstring) from the point decision's cause and reason, the
-    gates, the model probabilities, the ranking rows by model (``bic``,
+    gates, the model probabilities, the ranking rows by model (``resolved``,
     ``calibration_rel_rms``, ``emulator_error``), the held-out gaps (baseline, model) of a
-    model (None without held-out cases) and a model's emulator error on the held-out cases."""
+    model (None without held-out cases), a model's emulator error on the held-out cases and a
+    single cause's rivals (:func:`cordsim.gap.decision.alternatives`)."""
     if point_cause == BASELINE:
         return Answer(BASELINE, (), "none", model_probabilities.get(BASELINE), None, point_reason)
     found = supported(model_probabilities, name_probability)
@@ -193,18 +185,16 @@ def decide_answer(point_cause: str, point_reason: str, gates: Gates,
         return Answer(UNEXPLAINED, (), "unexplained", None, None,
                       f"{name} (P = {prob:.3f}) is supported, but {why}")
     fit = f"calibration gap {gates.gap:.4f} -> {rows[model].calibration_rel_rms:.4f} with {model}"
-    others = rivals(members[0], rows, gates.bic_margin) if kind == "single" else ()
+    others = rivals(members[0]) if kind == "single" else ()
     if others:
         members = tuple(sorted((*members, *others)))
         return Answer(label("set", members), members, "set", set_probability(
             members, model_probabilities), model,
             f"P({name}) = {prob:.3f} > name_probability {name_probability}, but "
-            f"{', '.join(others)} fit the calibration within bic_margin {gates.bic_margin} "
-            f"in BIC; {fit}")
+            f"{', '.join(others)} fit the calibration within bic_margin in BIC; {fit}")
     return Answer(name, members, kind, prob, model,
                   f"P = {prob:.3f} > name_probability {name_probability}; {fit}")
 
 
 __all__ = ["SET_SEPARATOR", "UNEXPLAINED", "Answer", "Gates", "decide_answer", "failed_gate",
-           "label", "mechanism_probabilities", "members_of", "rivals", "set_probability",
-           "supported"]
+           "label", "mechanism_probabilities", "members_of", "set_probability", "supported"]

@@ -389,21 +389,23 @@ def answer_of(fitted: FittedModels, decision: PointDecision, checks: Checks) -> 
     """The probability rule's answer (:func:`~cordsim.gap.answer.decide_answer`) on the point
     decision's reading; ``checks`` give each model's emulator error on the held-out cases."""
     settings, verdict = fitted.settings, decision.reading.verdict
+    ranking = decision.reading.ranking
     gates = Gates(verdict.gap, applied_threshold(settings.gap_threshold, settings.noise_multiple,
                                                  verdict.noise_floor),
-                  settings.residual_fraction,
-                  settings.emulator_margin, settings.bic_margin)
+                  settings.residual_fraction, settings.emulator_margin)
     held = fitted.trials.held_out_of(decision.scope)
 
     def held_error(model: str) -> float:
         return (model_error(model, case_weights(held, fitted.refit(BASELINE).residuals), checks)
                 if held else 0.0)
 
+    def rivals(cause: str) -> tuple[str, ...]:
+        return tuple(sorted(a.model for a in alternatives(cause, ranking, settings.bic_margin)))
+
     return decide_answer(
         decision.cause, decision.reason, gates, verdict.model_probabilities,
-        {r.model: r for r in decision.reading.ranking},
-        lambda m: fitted.held_out_gaps(decision.scope, m), held_error,
-        settings.name_probability)
+        {r.model: r for r in ranking}, lambda m: fitted.held_out_gaps(decision.scope, m),
+        held_error, rivals, settings.name_probability)
 
 
 def assemble(fitted: FittedModels, readings: Mapping[str, ScopeReading],

@@ -47,7 +47,6 @@ import pandas as pd
 
 from cordsim.gap import benchmark, space
 from cordsim.gap.diagnose import diagnose
-from cordsim.gap.effects import CANDIDATES
 from cordsim.gap.diagnosis import DiagnosisSettings
 from cordsim.gap.emulator_benchmark import Emulators, development_emulators
 from cordsim.gap.fit import Predictor, model_for
@@ -247,9 +246,9 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
     return pd.DataFrame(rows)
 
 
-def summarise(rows: pd.DataFrame) -> str:
-    """The unreachable cases, the strata, the Brier scores, the set answers by size and the
-    reliability table, as Markdown."""
+def summarise(rows: pd.DataFrame, n_candidates: int) -> str:
+    """The unreachable cases, the strata, the Brier scores, the set answers by size (of the
+    diagnosis' ``n_candidates``) and the reliability table, as Markdown."""
     gone = rows[rows["outcome"] == "unreachable"]
     rows = rows[rows["outcome"] != "unreachable"]
     b = benchmark.brier(rows)
@@ -258,7 +257,7 @@ def summarise(rows: pd.DataFrame) -> str:
                         benchmark.strata(rows).to_markdown(index=False),
                         " | ".join(f"{k} {v:.4g}" for k, v in b.items()),
                         " | ".join(f"{k}: {v}" for k, v in benchmark.set_sizes(
-                            rows, len(CANDIDATES)).items()),
+                            rows, n_candidates).items()),
                         benchmark.reliability(rows).to_markdown(index=False),
                         benchmark.confusion(rows).to_markdown()])
 
@@ -277,7 +276,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     rows = run(truth_ems, ems, checks, settings,
                SuiteSettings(velocity_measurement_sd=a.velocity_sd), a.replicates, a.seed)
     rows.to_csv(a.out, index=False)
-    print(summarise(rows))
+    print(summarise(rows, len(settings.candidates)))
 
 
 if __name__ == "__main__":
