@@ -151,13 +151,16 @@ def _gates(gap=0.05, threshold=0.005):
 
 def _answer(rows, held=None, held_error=0.0, gates=None, probs=None, cause="cord_damage"):
     """decide_answer on ``rows`` (and a baseline far behind), rivals within bic_margin 10 as
-    the diagnosis finds them (:func:`cordsim.gap.decision.alternatives`)."""
+    the diagnosis finds them (:func:`cordsim.gap.decision.alternatives`); ``held``: every
+    model's held-out gaps, or a mapping of them by model."""
     rows = {"none": ranking_row("none", bic=100.0, calibration_rel_rms=0.05), **rows}
     def rivals(c):
         return tuple(sorted(a.model for a in decision.alternatives(c, list(rows.values()), 10.0)))
+    def held_gaps(m):
+        return held.get(m) if isinstance(held, dict) else held
     return answer.decide_answer(
         cause, "point reason", gates or _gates(), probs or {"none": 0.0, "cord_damage": 1.0},
-        rows, lambda m: held, lambda m: held_error, rivals, name_probability=0.9)
+        rows, held_gaps, lambda m: held_error, rivals, name_probability=0.9)
 
 
 @pytest.mark.parametrize("held,named", [((0.05, 0.015), True), ((0.05, 0.02), False),
@@ -201,6 +204,28 @@ def test_a_model_may_resolve_the_gap_on_the_held_out_trials():
     assert _answer(rows, (0.02, 0.004), 0.005, gates).label == "cord_damage"
     got = _answer(rows, (0.02, 0.004), 0.02, gates)
     assert got.label == "unexplained" and "removes no more" in got.reason
+
+
+def test_the_answer_is_carried_by_the_most_probable_model_within_it_that_explains_the_gap():
+    """P(cord_damage) = 0.95, spread over cord_damage (0.6), which fits the calibration but
+    leaves 0.03 of the held-out gap 0.05, and the pair (0.35), which leaves 0.01: the answer is
+    cord_damage, carried by the pair. A model outside the answer (fluid_flow, 0.05) never
+    carries it, whatever it explains; with every model within failing, unexplained, and the
+    reason is the most probable one's."""
+    probs = {"none": 0.0, "cord_damage": 0.6, "cord_damage+fluid_flow": 0.35, "fluid_flow": 0.05}
+    rows = {m: ranking_row(m, bic=b, calibration_rel_rms=0.004)
+            for m, b in (("cord_damage", 0.0), ("cord_damage+fluid_flow", 5.0),
+                         ("fluid_flow", 20.0))}
+    assert [m for m in answer.models_within("single", ("cord_damage",), probs)] == [
+        "cord_damage", "cord_damage+fluid_flow"]
+    held = {"cord_damage": (0.05, 0.03), "cord_damage+fluid_flow": (0.05, 0.01),
+            "fluid_flow": (0.05, 0.0), "none": (0.05, 0.05)}
+    got = _answer(rows, held, probs=probs)
+    assert (got.label, got.model) == ("cord_damage", "cord_damage+fluid_flow"), got.reason
+    assert got.probability == pytest.approx(0.95)
+    got = _answer(rows, {**held, "cord_damage+fluid_flow": (0.05, 0.02)}, probs=probs)
+    assert got.label == "unexplained" and got.model is None
+    assert "no model within it" in got.reason and "its model cord_damage leaves" in got.reason
 
 
 def test_a_single_cause_with_rivals_in_bic_is_a_set():

@@ -20,7 +20,12 @@ presence probability is P(a) = sum of p_m over the models m that contain a. With
 
 ``none`` and ``unexplained`` keep the meaning of the point decision
 (:func:`cordsim.gap.decision.decide`): ``none`` when the calibration gap is within the
-threshold; ``unexplained`` when the answer's most probable model
+threshold; ``unexplained`` when no model *within* the answer (one that holds its mechanisms,
+or for a set one of its members) explains the gap. The gates are read on those models, most
+probable first, and the first that passes carries the answer: the probabilities rank the
+models through their emulators' errors, and on data with two effects the most probable model
+is often a single one that fits the calibration and not the held-out pellet, while the pair
+within the same set predicts both. A model fails when it
 
 * does not *resolve* the gap: removes no more of the calibration gap than ``emulator_margin``
   times its emulator's error there, nor of the held-out gap than that times its emulator's
@@ -91,23 +96,29 @@ def supported(model_probabilities: Mapping[str, float], name_probability: float
     ``name_probability``."""
     presence = mechanism_probabilities(model_probabilities)
     named = tuple(a for a, p in presence.items() if p > name_probability)
-    effect_models = {n: p for n, p in model_probabilities.items() if n != BASELINE}
     if named:
         kind = "single" if len(named) == 1 else "pair"
-        within = {n: p for n, p in effect_models.items()
-                  if set(named) <= set(model_for(n).effects)}
-        best = max(within, key=within.__getitem__)
-        prob = presence[named[0]] if kind == "single" else within[best]
+        best = models_within(kind, named, model_probabilities)[0]
+        prob = presence[named[0]] if kind == "single" else model_probabilities[best]
         return kind, named, prob, best
     for size in range(2, len(presence) + 1):
         sets = [(set_probability(s, model_probabilities), s)
                 for s in itertools.combinations(sorted(presence), size)]
         prob, members = max(sets)
         if prob > name_probability:
-            within = {n: p for n, p in effect_models.items()
-                      if set(model_for(n).effects) & set(members)}
-            return "set", members, prob, max(within, key=within.__getitem__)
+            return "set", members, prob, models_within("set", members, model_probabilities)[0]
     return None
+
+
+def models_within(kind: str, members: tuple[str, ...], model_probabilities: Mapping[str, float]
+                  ) -> list[str]:
+    """The effect models an answer admits, most probable first: those holding every member
+    (single, pair) or at least one (set)."""
+    def admits(name: str) -> bool:
+        held = set(members) & set(model_for(name).effects)
+        return held == set(members) if kind != "set" else bool(held)
+    return sorted((n for n in model_probabilities if n != BASELINE and admits(n)),
+                  key=lambda n: (-model_probabilities[n], n))
 
 
 def label(kind: str, members: tuple[str, ...]) -> str:
@@ -168,7 +179,8 @@ def decide_answer(point_cause: str, point_reason: str, gates: Gates,
     gates, the model probabilities, the ranking rows by model (``resolved``,
     ``calibration_rel_rms``, ``emulator_error``), the held-out gaps (baseline, model) of a
     model (None without held-out cases), a model's emulator error on the held-out cases and a
-    single cause's rivals (:func:`cordsim.gap.decision.alternatives`)."""
+    single cause's rivals (:func:`cordsim.gap.decision.alternatives`). The answer's ``model``
+    is the most probable model within it that passes the gates."""
     if point_cause == BASELINE:
         return Answer(BASELINE, (), "none", model_probabilities.get(BASELINE), None, point_reason)
     found = supported(model_probabilities, name_probability)
@@ -178,12 +190,15 @@ def decide_answer(point_cause: str, point_reason: str, gates: Gates,
                       f"calibration gap {gates.gap:.4f} but no set of candidates holds more "
                       f"than {name_probability} of the probability (the baseline holds "
                       f"{p0:.3f})")
-    kind, members, prob, model = found
+    kind, members, prob, best = found
     name = label(kind, members)
-    why = failed_gate(model, rows[model], gates, held_gaps(model), held_error(model))
-    if why is not None:
+    model = next((m for m in models_within(kind, members, model_probabilities)
+                  if failed_gate(m, rows[m], gates, held_gaps(m), held_error(m)) is None), None)
+    if model is None:
+        why = failed_gate(best, rows[best], gates, held_gaps(best), held_error(best))
         return Answer(UNEXPLAINED, (), "unexplained", None, None,
-                      f"{name} (P = {prob:.3f}) is supported, but {why}")
+                      f"{name} (P = {prob:.3f}) is supported, but no model within it explains "
+                      f"the gap: {why}")
     fit = f"calibration gap {gates.gap:.4f} -> {rows[model].calibration_rel_rms:.4f} with {model}"
     others = rivals(members[0]) if kind == "single" else ()
     if others:
@@ -197,4 +212,5 @@ def decide_answer(point_cause: str, point_reason: str, gates: Gates,
 
 
 __all__ = ["SET_SEPARATOR", "UNEXPLAINED", "Answer", "Gates", "decide_answer", "failed_gate",
-           "label", "mechanism_probabilities", "members_of", "set_probability", "supported"]
+           "label", "mechanism_probabilities", "members_of", "models_within", "set_probability",
+           "supported"]

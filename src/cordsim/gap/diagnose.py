@@ -33,7 +33,7 @@
   (``mechanism_probabilities``), and the cause, pair or smallest set of candidates (``a|b``)
   whose probability exceeds ``name_probability``, a single cause widened to a set by the
   single candidates within ``bic_margin`` of it in BIC (its rivals); ``none`` as the point
-  decision's, and ``unexplained`` when no set is probable or its most probable model fails the
+  decision's, and ``unexplained`` when no set is probable or every model within it fails the
   resolution, residual and held-out gates, which allow for its emulator's error on the
   calibration and the held-out cases. ``cause`` stays the point decision;
 * ``alternatives``: the other single candidates whose calibration BIC is within ``bic_margin``
