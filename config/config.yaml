@@ -254,8 +254,9 @@ gap:                         # sim-to-real gap diagnosis (docs/gap.md)
     artifact: full           # rule gap_library_artifact copies this library, stamped, to
                              # data/gap_library/<artifact>/ for shipping (docs/gap.md)
     smoothing: 0.0           # thin-plate-spline smoothing (0: interpolate the runs)
-    anisotropic: false       # per-dimension scales chosen by leave-one-out (measured, not
-                             # the default: docs/notes/2026-12-gap-runs.md, "A sixth run")
+    anisotropic: true        # per-dimension scales chosen by leave-one-out: pia tearing's
+                             # switch-like response emulated twice as well (docs/gap.md,
+                             # "Method"; docs/notes/2026-12-25-gap-gates-within.md)
     grid_step_ms: 0.05       # the emulated trajectory's time step (20 kHz > 4,500 Hz samples)
     impact_window_ms: 24.0   # trajectory kept from first contact (impact end_time_ms 25)
     compression_step: 0.01   # the emulated indentation curve's step

@@ -25,7 +25,7 @@ def test_the_example_is_diagnosed_as_its_hidden_effect(diagnosed):
     rep, truth, table = diagnosed
     assert set(truth["effects"]) == {"cord_damage"}
     assert table.loc["answer", "truth"] == "cord_damage"
-    # pia tearing fits this impact-only folder as well in BIC (its emulator's 2.9% error
+    # pia tearing fits this impact-only folder as well in BIC (its emulator's 1.5% error
     # costs it the probability, not the fit), so the answer is the set of both
     assert table.loc["answer", "diagnosis"].startswith("cord_damage|pia_failure (P = ")
     assert table.loc["outcome", "diagnosis"] == "correct_set"

@@ -15,7 +15,7 @@ presence probability is P(a) = sum of p_m over the models m that contain a. With
   calibration BIC is less than ``bic_margin`` above its own (the margin by which a candidate
   must beat the baseline: a rival the data do not reject as strongly is not ruled out). The
   probabilities alone would name the cause: they carry each model's emulator error in its
-  likelihood, so a rival that fits as well through a less exact emulator (pia tearing's, 2.9%
+  likelihood, so a rival that fits as well through a less exact emulator (pia tearing's, 1.5%
   of the peak) loses its probability without losing to the data.
 
 ``none`` and ``unexplained`` keep the meaning of the point decision
