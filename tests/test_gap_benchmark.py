@@ -70,6 +70,17 @@ def test_expected_answer_follows_the_truth_and_the_oracle(effects, snr, expected
     assert benchmark.expected_answer(effects, snr) == expected
 
 
+@pytest.mark.parametrize("by_effect,expected", [
+    ({"cord_damage": 5.0, "pia_failure": 3.0}, "cord_damage+pia_failure"),
+    ({"cord_damage": 0.3, "pia_failure": 9.8}, "pia_failure"),  # the damage unseen on its own
+    ({"cord_damage": 2.9, "pia_failure": 1.5}, "cord_damage"),  # neither: the more visible
+])
+def test_a_pair_expects_the_mechanisms_the_oracle_sees_on_their_own(by_effect, expected):
+    effects = {"cord_damage": {}, "pia_failure": {}}
+    assert benchmark.expected_answer(effects, 10.0, by_effect) == expected
+    assert benchmark.expected_answer(effects, 0.5, by_effect) == "none"
+
+
 @pytest.mark.parametrize("expected,answer,result", [
     ("none", "none", "correct"),
     ("none", "unexplained", "wrong"),
@@ -90,6 +101,18 @@ def test_expected_answer_follows_the_truth_and_the_oracle(effects, snr, expected
 ])
 def test_outcome_of_every_kind_of_answer(expected, answer, result):
     assert benchmark.outcome(expected, answer) == result
+
+
+@pytest.mark.parametrize("answer,result", [
+    ("pia_failure", "correct"),
+    ("cord_damage+pia_failure", "correct"),  # the unseen damage is there: not wrong
+    ("cord_damage", "partial"),
+    ("cord_damage|fluid_flow", "partial"),
+    ("fluid_flow|rate_extension", "wrong"),
+    ("fluid_flow+pia_failure", "wrong"),
+])
+def test_a_present_mechanism_the_oracle_cannot_see_may_be_named(answer, result):
+    assert benchmark.outcome("pia_failure", answer, {"cord_damage", "pia_failure"}) == result
 
 
 def _rows(p_damage, expected, outcome="correct", probability=np.nan):
@@ -169,12 +192,26 @@ def test_a_development_case_meets_its_target_snr_with_noise_in_range(ems, hidden
     settings = DiagnosisSettings(calibration=("impact_I",), candidates=("cord_damage",
                                  "rate_extension"), pairs=False)
     cases = [Case.from_key(c) for c in ("impact_I", "impact_II")]
-    trials, effects, found, noise_rel = emulator_suite.make_case(
-        "x", hidden, snr, ems, cases, settings, ss, np.random.default_rng(4))
-    assert found == snr and 2e-3 <= noise_rel <= 0.05 and set(effects) == {hidden}
-    assert len(trials) == 2 * ss.n_trials
-    est = np.mean([noise_sd(t.y) / np.max(t.y) for t in trials])
-    assert est == pytest.approx(noise_rel, rel=0.35)
+    case = emulator_suite.make_case("x", hidden, snr, ems, cases, settings, ss,
+                                    np.random.default_rng(4))
+    assert case.snr == snr and 2e-3 <= case.noise_rel <= 0.05 and set(case.effects) == {hidden}
+    assert len(case.trials) == 2 * ss.n_trials and case.snr_by_effect == {}
+    est = np.mean([noise_sd(t.y) / np.max(t.y) for t in case.trials])
+    assert est == pytest.approx(case.noise_rel, rel=0.35)
+
+
+def test_a_pair_case_gives_each_mechanism_its_own_snr_on_the_same_noise(ems):
+    """A superposed pair's change is the sum of its members' changes on the same specimens,
+    each over the same noise sd, so their snrs obey the triangle inequality about the pair's
+    (a member's snr over the pair's peaks rather than its own would not need to)."""
+    ss = emulator_suite.SuiteSettings(measurement=Measurement(), noise_rel_range=(1e-4, 0.05))
+    settings = DiagnosisSettings(calibration=("impact_I",), candidates=("cord_damage",
+                                 "rate_extension"), pairs=True)
+    cases = [Case.from_key(c) for c in ("impact_I", "impact_II")]
+    case = emulator_suite.make_case("x", "cord_damage+rate_extension", 5.0, ems, cases,
+                                    settings, ss, np.random.default_rng(2))
+    a, b = (case.snr_by_effect[e] for e in ("cord_damage", "rate_extension"))
+    assert abs(a - b) - 1e-9 <= case.snr <= a + b + 1e-9 and min(a, b) > 0.0
 
 
 def test_the_plan_holds_every_model_at_every_level_and_as_many_nulls():

@@ -9,12 +9,17 @@ does not, so below ``VISIBLE_SNR`` no method can be asked to see the effect:
 
 * expected ``none``: no hidden effect, or one the oracle cannot see (snr < ``VISIBLE_SNR``);
 * expected ``unexplained``: a visible effect outside the candidate list (alone or with others);
-* expected ``a`` or ``a+b``: visible candidates.
+* expected ``a`` or ``a+b``: visible candidates. Where the oracle also gives each hidden
+  mechanism's own signal-to-noise (its change alone on the same specimen), a pair expects
+  the mechanisms it sees at ``SEEN_SNR`` or above, or its more visible one when it sees
+  neither: the oracle's rule for one effect, read per mechanism (a pair at snr 10 whose damage
+  alone moves the curve by 0.3 noise sd expects the tear; naming the damage as well is not
+  wrong, it is present).
 
 An answer *asserts* its mechanisms (``a``, ``a+b``) or *offers* them (a set ``a|b``: one at
-least). Outcome: ``correct`` (the expected answer), ``correct_set`` (a set holding every
-expected mechanism), ``partial`` (asserts some of the expected mechanisms and nothing absent,
-or a set holding some of them), ``missed`` (``none`` or ``unexplained`` where mechanisms, or
+least). Outcome: ``correct`` (asserts every expected mechanism and nothing absent), ``correct_set``
+(a set holding every expected mechanism), ``partial`` (asserts some of the expected mechanisms
+and nothing absent, or a set holding some present mechanism), ``missed`` (``none`` or ``unexplained`` where mechanisms, or
 ``none`` where an outside effect, were expected: nothing false is said) and ``wrong`` (an
 absent mechanism asserted, a set holding none of the expected ones, or any finding where
 ``none`` was expected). ``wrong_single``: a single asserted cause that is absent, the worst
@@ -29,7 +34,7 @@ probabilities against their outcome.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import Any
 
 import matplotlib
@@ -67,13 +72,25 @@ def truth_label(effects: Mapping[str, Any]) -> str:
     return "+".join(sorted(effects)) or BASELINE
 
 
-def expected_answer(effects: Mapping[str, Any], snr: float) -> str:
-    """What a perfect diagnosis answers (module docstring)."""
+def seen_mechanisms(effects: Mapping[str, Any], snr_by_effect: Mapping[str, float] | None
+                    ) -> list[str]:
+    """The hidden mechanisms a perfect diagnosis names (module docstring): with each one's own
+    oracle snr, those at ``SEEN_SNR`` or above, else the most visible one; all without."""
+    if not snr_by_effect or len(effects) < 2:
+        return list(effects)
+    seen = [e for e in effects if snr_by_effect[e] >= SEEN_SNR]
+    return seen or [max(effects, key=lambda e: snr_by_effect[e])]
+
+
+def expected_answer(effects: Mapping[str, Any], snr: float,
+                    snr_by_effect: Mapping[str, float] | None = None) -> str:
+    """What a perfect diagnosis answers (module docstring); ``snr_by_effect``: each hidden
+    mechanism's own oracle snr, where the oracle gives it."""
     if not effects or snr < VISIBLE_SNR:  # NaN (no oracle): the truth alone decides
         return BASELINE
     if any(e not in CANDIDATES for e in effects):
         return UNEXPLAINED
-    return truth_label(effects)
+    return truth_label(dict.fromkeys(seen_mechanisms(effects, snr_by_effect)))
 
 
 def _members(answer: str) -> tuple[set[str], bool]:
@@ -83,8 +100,10 @@ def _members(answer: str) -> tuple[set[str], bool]:
     return set(answer.split("+")), True
 
 
-def outcome(expected: str, answer: str) -> str:
-    """correct, correct_set, partial, missed or wrong (module docstring)."""
+def outcome(expected: str, answer: str, present: Collection[str] = ()) -> str:
+    """correct, correct_set, partial, missed or wrong (module docstring); ``present``: hidden
+    mechanisms beyond the expected ones (those the oracle sees too little of), which an answer
+    may name without being wrong."""
     if answer == expected:
         return "correct"
     if expected == BASELINE:
@@ -94,25 +113,31 @@ def outcome(expected: str, answer: str) -> str:
     if expected == UNEXPLAINED:
         return "wrong"
     truth = set(expected.split("+"))
+    hidden = truth | set(present)
     named, asserted = _members(answer)
     if asserted:
-        return "partial" if named < truth else "wrong"
+        if not named <= hidden:
+            return "wrong"
+        return "correct" if truth <= named else "partial"
     if truth <= named:
         return "correct_set"
-    return "partial" if truth & named else "wrong"
+    return "partial" if hidden & named else "wrong"
 
 
 def score(case: str, effects: Mapping[str, Any], snr: float, report: Diagnosis,
-          source: str) -> dict[str, Any]:
-    """One contract row of a diagnosed case, with each candidate's stated probability
-    (``p_<candidate>``) for the calibration."""
-    expected = expected_answer(effects, snr)
+          source: str, snr_by_effect: Mapping[str, float] | None = None) -> dict[str, Any]:
+    """One contract row of a diagnosed case, with each hidden mechanism's own snr where the
+    oracle gives it (``snr_by_effect``, as ``a:snr`` joined by ``;``) and each candidate's
+    stated probability (``p_<candidate>``) for the calibration."""
+    expected = expected_answer(effects, snr, snr_by_effect)
     answer, prob = report.answer.label, report.answer.probability
     row = {"case": case, "truth": truth_label(effects), "snr": float(snr),
            "expected": expected, "answer": answer,
            "probability": np.nan if prob is None else float(prob),
-           "outcome": outcome(expected, answer), "wrong_single": wrong_single(effects, answer),
-           "source": source}
+           "outcome": outcome(expected, answer, effects),
+           "wrong_single": wrong_single(effects, answer), "source": source,
+           "snr_by_mechanism": ";".join(f"{e}:{v:.3g}" for e, v in
+                                        sorted((snr_by_effect or {}).items()))}
     for a, p in report.mechanism_probabilities.items():
         row[f"p_{a}"] = float(p)
     return row

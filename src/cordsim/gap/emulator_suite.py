@@ -128,13 +128,15 @@ class _Specimens:
     y0: list[np.ndarray]
     taus: list[float]
 
-    def amplitude(self, curves: Sequence[np.ndarray], m: Measurement) -> float:
-        """The oracle snr of ``curves`` (one per trial) at noise_rel 1."""
+    def amplitude(self, curves: Sequence[np.ndarray], m: Measurement,
+                  measured: Sequence[np.ndarray] | None = None) -> float:
+        """The oracle snr of ``curves`` (one per trial) at noise_rel 1: the noise scales with
+        the peak of the curves ``measured`` (``curves`` themselves unless given)."""
         changes, peaks = [], []
-        for x, y0, y, tau in zip(self.x, self.y0, curves, self.taus):
+        for x, y0, y, ym, tau in zip(self.x, self.y0, curves, measured or curves, self.taus):
             t, d = sampled(x, y, tau, m)
             changes.append(d - np.interp(t - tau, x, y0, left=0.0))
-            peaks.append(float(np.max(np.abs(d))))
+            peaks.append(peak(x, ym, tau, m))
         return benchmark.oracle_snr(changes, peaks)
 
 
@@ -174,14 +176,26 @@ def _stretch_for(sp: _Specimens, target: float, ss: SuiteSettings) -> float | No
     return 0.5 * (lo + hi)
 
 
+@dataclass(frozen=True)
+class DevelopmentCase:
+    """One development case: its trials, hidden effects (``{effect: {parameter: value}}``),
+    oracle snr and noise level (share of each trial's peak), and for a pair each mechanism's
+    own oracle snr (its change alone on the same specimens; empty otherwise)."""
+
+    trials: list[Trial]
+    effects: dict[str, dict[str, float]]
+    snr: float
+    noise_rel: float
+    snr_by_effect: dict[str, float]
+
+
 def make_case(name: str, hidden: str, snr: float, truth_ems: Emulators, cases: Sequence[Case],
               settings: DiagnosisSettings, ss: SuiteSettings, rng: np.random.Generator
-              ) -> tuple[list[Trial], dict[str, dict[str, float]], float, float] | None:
-    """(trials, hidden effects, oracle snr, noise_rel) of one case (module docstring): a
-    candidate's noise level is solved for the target snr; the stand-in's noise is drawn and
-    its factor solved; a null case's noise is drawn (log-uniform in the range). None when no
-    draw in ``max_draws`` reaches the snr with noise in range (an effect whose every change is
-    larger than the noisiest data can hide)."""
+              ) -> DevelopmentCase | None:
+    """One case (module docstring): a candidate's noise level is solved for the target snr;
+    the stand-in's noise is drawn and its factor solved; a null case's noise is drawn
+    (log-uniform in the range). None when no draw in ``max_draws`` reaches the snr with noise
+    in range (an effect whose every change is larger than the noisiest data can hide)."""
     model = space.BASELINE if hidden in (space.BASELINE, STRETCH, PAPER_GAP) else hidden
     pred = Predictor(model_for(model), truth_ems, settings.discretisation_amplitude)
     base = Predictor(model_for(space.BASELINE), truth_ems, settings.discretisation_amplitude)
@@ -216,7 +230,12 @@ def make_case(name: str, hidden: str, snr: float, truth_ems: Emulators, cases: S
         v = (values[i]["velocity_m_s"] + float(rng.normal(0.0, ss.velocity_measurement_sd))
              if ss.velocity_measurement_sd is not None and case.channel == "impact" else None)
         trials.append(Trial(case, str(i % ss.n_trials + 1), t, d, "virtual", v))
-    return trials, effects, (0.0 if hidden == space.BASELINE else snr), noise_rel
+    by_effect = {e: sp.amplitude([Predictor(model_for(e), truth_ems,
+                                            settings.discretisation_amplitude).curve(c.key, v)[1]
+                                  for c, v in zip(sp.cases, values)], m, curves) / noise_rel
+                 for e in effects} if len(effects) > 1 else {}
+    return DevelopmentCase(trials, effects, 0.0 if hidden == space.BASELINE else snr, noise_rel,
+                           by_effect)
 
 
 def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Mapping[str, Any]],
@@ -237,10 +256,10 @@ def run(truth_ems: Emulators, diagnosis_ems: Emulators, checks: Mapping[str, Map
             rows.append({"case": name, "truth": hidden, "snr": snr, "outcome": "unreachable",
                          "source": SOURCE})
             continue
-        trials, effects, found, noise_rel = made
-        rep = diagnose(trials, diagnosis_ems, settings, checks)
-        rows.append({**benchmark.score(name, effects, found, rep, SOURCE),
-                     "noise_rel": noise_rel, "cause": rep.cause,
+        rep = diagnose(made.trials, diagnosis_ems, settings, checks)
+        rows.append({**benchmark.score(name, made.effects, made.snr, rep, SOURCE,
+                                       made.snr_by_effect),
+                     "noise_rel": made.noise_rel, "cause": rep.cause,
                      "gap_calibration": rep.shrinkage.before.calibration.total_rel_rms,
                      "threshold": rep.threshold.applied, "answer_reason": rep.answer.reason})
     return pd.DataFrame(rows)
