@@ -17,12 +17,12 @@ does not, so below ``VISIBLE_SNR`` no method can be asked to see the effect:
   wrong, it is present).
 
 An answer *asserts* its mechanisms (``a``, ``a+b``) or *offers* them (a set ``a|b``: one at
-least). Outcome: ``correct`` (asserts every expected mechanism and nothing absent), ``correct_set``
-(a set holding every expected mechanism), ``partial`` (asserts some of the expected mechanisms
-and nothing absent, or a set holding some present mechanism), ``missed`` (``none`` or ``unexplained`` where mechanisms, or
-``none`` where an outside effect, were expected: nothing false is said) and ``wrong`` (an
-absent mechanism asserted, a set holding none of the expected ones, or any finding where
-``none`` was expected). ``wrong_single``: a single asserted cause that is absent, the worst
+least). Outcome: ``correct`` (asserts every expected mechanism and nothing absent),
+``correct_set`` (a set holding every expected mechanism), ``partial`` (asserts some of the
+expected mechanisms and nothing absent, or a set holding some present mechanism), ``missed``
+(``none`` or ``unexplained`` where mechanisms, or ``none`` where an outside effect, were
+expected: nothing false is said) and ``wrong`` (an absent mechanism asserted, a set holding
+no present mechanism, or any finding where ``none`` was expected). ``wrong_single``: a single asserted cause that is absent, the worst
 output the tool can give.
 
 Calibration is scored on the mechanism probabilities: for each case and candidate, the stated
