@@ -5,7 +5,9 @@ Each case hides a model (none, a candidate, a pair, or the outside stand-in
 ``unloading_stretch``) at a target oracle signal-to-noise ``snr`` (:mod:`cordsim.gap.benchmark`).
 Its effect parameters are drawn uniformly in the library's unit cube and its noise level is
 then set so that the oracle sees exactly ``snr``; a draw whose noise would fall outside
-``noise_rel_range`` (a data set far cleaner or noisier than a real one) is drawn again. The
+``noise_rel_range`` (a data set far cleaner or noisier than a real one) is drawn again. A
+pair's members also get their own oracle snr (each alone on the same specimens, over the same
+noise), which the benchmark scores it by (:func:`cordsim.gap.benchmark.seen_mechanisms`). The
 data are made beyond the library's assumptions:
 
 * every trial is its own specimen, each nuisance drawn from a normal law centred in its library
