@@ -22,8 +22,8 @@ least). Outcome: ``correct`` (asserts every expected mechanism and nothing absen
 expected mechanisms and nothing absent, or a set holding some present mechanism), ``missed``
 (``none`` or ``unexplained`` where mechanisms, or ``none`` where an outside effect, were
 expected: nothing false is said) and ``wrong`` (an absent mechanism asserted, a set holding
-no present mechanism, or any finding where ``none`` was expected). ``wrong_single``: a single asserted cause that is absent, the worst
-output the tool can give.
+no present mechanism, or any finding where ``none`` was expected). ``wrong_single``: a single
+asserted cause that is absent, the worst output the tool can give.
 
 Calibration is scored on the mechanism probabilities: for each case and candidate, the stated
 P(a present) against whether ``a`` is in the expected answer (the truth as far as the data can
@@ -67,7 +67,7 @@ def oracle_snr(changes: Sequence[np.ndarray], noise_sd: Sequence[float]) -> floa
     return float(np.sqrt(np.mean(z * z))) if z.size else 0.0
 
 
-def truth_label(effects: Mapping[str, Any]) -> str:
+def truth_label(effects: Collection[str]) -> str:
     """``none`` or the hidden effects joined by ``+`` (sorted)."""
     return "+".join(sorted(effects)) or BASELINE
 
@@ -90,7 +90,7 @@ def expected_answer(effects: Mapping[str, Any], snr: float,
         return BASELINE
     if any(e not in CANDIDATES for e in effects):
         return UNEXPLAINED
-    return truth_label(dict.fromkeys(seen_mechanisms(effects, snr_by_effect)))
+    return truth_label(seen_mechanisms(effects, snr_by_effect))
 
 
 def _members(answer: str) -> tuple[set[str], bool]:
